@@ -6,6 +6,7 @@
 //! and 4000 × 4000 is 5584 × 2865 nodes on the prototype; `benches/compare.py` uses the same grids.
 
 use _core::batch::{self, Columns};
+use _core::cancel::NEVER;
 use _core::kinematics::{solve_fk, solve_ik, AssemblyMode};
 use _core::workspace::{all_fields, global_indices, search};
 use _core::{Design, Grid, Norm, Path};
@@ -32,12 +33,12 @@ fn bench_search(c: &mut Criterion) {
         }
         for (name, path) in [("rows", Path::Rows), ("nodes", Path::Nodes)] {
             group.bench_with_input(BenchmarkId::new(name, format!("{n}x{n}")), &g, |b, g| {
-                b.iter(|| black_box(search(&d, g, &all_fields(), Norm::Spectral, path)))
+                b.iter(|| black_box(search(&d, g, &all_fields(), Norm::Spectral, path, &NEVER)))
             });
         }
         // The compared workload of benches/compare.py: LCI, LECI, LEC(Tx), LEC(Ty).
         group.bench_with_input(BenchmarkId::new("rows-4-fields", format!("{n}x{n}")), &g, |b, g| {
-            b.iter(|| black_box(search(&d, g, &[4, 5, 6, 7], Norm::Spectral, Path::Rows)))
+            b.iter(|| black_box(search(&d, g, &[4, 5, 6, 7], Norm::Spectral, Path::Rows, &NEVER)))
         });
     }
     group.finish();
@@ -52,14 +53,14 @@ fn bench_global(c: &mut Criterion) {
         let g = bench_grid(&d, n);
         group.throughput(Throughput::Elements(g.len()));
         group.bench_with_input(BenchmarkId::new("rows", format!("{n}x{n}")), &g, |b, g| {
-            b.iter(|| black_box(global_indices(&d, g, Norm::Spectral, Path::Rows)))
+            b.iter(|| black_box(global_indices(&d, g, Norm::Spectral, Path::Rows, &NEVER)))
         });
     }
     // The per-node oracle, for a per-point figure without the row structure.
     let g = bench_grid(&d, 4000);
     group.throughput(Throughput::Elements(g.len()));
     group.bench_with_input(BenchmarkId::new("nodes", "4000x4000"), &g, |b, g| {
-        b.iter(|| black_box(global_indices(&d, g, Norm::Spectral, Path::Nodes)))
+        b.iter(|| black_box(global_indices(&d, g, Norm::Spectral, Path::Nodes, &NEVER)))
     });
     group.finish();
 }
@@ -80,7 +81,7 @@ fn bench_batch(c: &mut Criterion) {
     group.bench_function("ik/1e6", |b| {
         b.iter(|| {
             let [x, y, t1, t2] = &mut v;
-            batch::ik(&d, &pts, true, Columns { values: [x, y, t1, t2], reason: &mut r }, true)
+            batch::ik(&d, &pts, true, Columns { values: [x, y, t1, t2], reason: &mut r }, true, &NEVER)
         })
     });
     let joints: Vec<f64> =
@@ -88,7 +89,15 @@ fn bench_batch(c: &mut Criterion) {
     group.bench_function("fk/1e6", |b| {
         b.iter(|| {
             let [x, y, t1, t2] = &mut v;
-            batch::fk(&d, &joints, AssemblyMode::Up, true, Columns { values: [x, y, t1, t2], reason: &mut r }, true)
+            batch::fk(
+                &d,
+                &joints,
+                AssemblyMode::Up,
+                true,
+                Columns { values: [x, y, t1, t2], reason: &mut r },
+                true,
+                &NEVER,
+            )
         })
     });
     group.finish();

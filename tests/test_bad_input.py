@@ -125,9 +125,10 @@ def test_batch_fk_on_any_floats_is_a_result_or_a_named_error(q: np.ndarray) -> N
     try:
         b = p2t.fk_batch(PAPER, q)
     except ValueError as e:
-        assert "joints[" in str(e) and not np.isfinite(q).all()
+        # Beyond ±1e12 mm (or not finite) an input is refused by name.
+        assert "joints[" in str(e) and not (np.abs(q) <= 1e12).all()
         return
-    assert np.isfinite(q).all()
+    assert (np.abs(q) <= 1e12).all()
     assert (np.isnan(b.x_P) == (b.reason != 0)).all()
 
 

@@ -189,7 +189,7 @@ def cmd_indices(args: argparse.Namespace) -> int:
     g = _grid(args, d)
     gi = global_indices(d, g)
     data = gi.to_dict()
-    if gi.poses == 0:
+    if gi.LCI_range is None:
         print("planar2t: the grid holds no workspace pose", file=sys.stderr)
         return 3
     emit(

@@ -158,6 +158,7 @@ def spectral_leci() -> Erratum:
     d, g = Design.paper(), Grid.paper()
     spec = global_indices(d, g)
     frob = global_indices(d, g, norm="frobenius")
+    assert spec.LECI_range is not None and frob.LECI_range is not None  # the prototype's grid
     return Erratum(
         6, "LECI uses the spectral norm and the Moore–Penrose inverse (eq. 31)",
         "Sec. IV-D: 'when this index approaches 1, every error source tends to have a more equal "
@@ -194,6 +195,7 @@ def y_cap() -> Erratum:
     d = Design.paper()
     capped = global_indices(d, Grid.paper())
     full = global_indices(d, design_grid(d))
+    assert full.y_range is not None  # the prototype's grid
     ex = exact_workspace(d)
     top = math.nan if ex is None else ex.y_range[1]
     return Erratum(

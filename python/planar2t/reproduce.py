@@ -269,7 +269,7 @@ def dexterity_checks(design: Design, compare: bool) -> list[Check]:
     """Fig. 12 (a)–(c): LCI over the workspace's heights (1 mm, y_P ≤ 95) and over L2."""
     gi = global_indices(design, design_grid(design, y_max=Y_CAP))
     full = global_indices(design, design_grid(design))
-    if gi.poses == 0:
+    if gi.y_range is None or full.y_range is None:  # no workspace node on the grid
         return []
     x = 0.5 * design.L1
     ys = np.arange(gi.y_range[0], gi.y_range[1] + 0.5)
@@ -330,7 +330,7 @@ def error_index_checks(design: Design, compare: bool) -> list[Check]:
     }
     gis = {k: global_indices(design, g) for k, g in grids.items()}
     gi = gis["paper"]
-    if gi.poses == 0:
+    if gi.y_range is None:  # no workspace node on the grid
         return []
     frob = global_indices(design, grids["paper"], norm="frobenius")
     how = "1 mm grid, x_P on half-integers, y_P ≤ 95 (reading 8); eqs. 32–37 with squares, rows as DOFs"

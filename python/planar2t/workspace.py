@@ -7,6 +7,7 @@ x_P on half-integers, y_P ≤ 95 mm (the unstated cap of ERRATA 8).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -35,10 +36,37 @@ def design_grid(
 ) -> Grid:
     """A grid covering every pose the design can reach: x_P ∈ [0, L1], 0 ≤ y_P ≤ min(L2, L4)
     (or ``y_max``). The default anchor puts x_P on half-integers, as the paper's grid does."""
-    top = min(design.L2, design.L4)
+    d = _design_arg(design)
+    top = min(d.L2, d.L4)
     if y_max is not None:
-        top = min(top, float(y_max))
-    return Grid((0.0, design.L1), (0.0, top), step, x_anchor, y_anchor)
+        cap = _real("y_max", y_max)
+        if not (math.isfinite(cap) and cap > 0):  # a NaN cap must not vanish in min()
+            raise ValueError(f"y_max = {cap!r}: must be a finite number > 0 mm, or None for no cap")
+        top = min(top, cap)
+    return Grid((0.0, d.L1), (0.0, top), step, x_anchor, y_anchor)
+
+
+def _real(name: str, v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a number, got {type(v).__name__} {v!r}")
+    return float(v)
+
+
+def _design_arg(design: Any) -> Design:
+    """The design argument, or the prototype for None; a clear TypeError for anything else
+    (``workspace("paper")``)."""
+    if design is None:
+        return Design.paper()
+    if not isinstance(design, Design):
+        raise TypeError(f"design must be a planar2t.Design (or None for the prototype), "
+                        f"got {type(design).__name__} {design!r}")
+    return design
+
+
+def _grid_arg(grid: Any) -> Grid:
+    if not isinstance(grid, Grid):
+        raise TypeError(f"grid must be a planar2t.Grid (or None), got {type(grid).__name__} {grid!r}")
+    return grid
 
 
 @dataclass(frozen=True)
@@ -114,8 +142,10 @@ def workspace(
     maps to fill (from :data:`MAP_FIELDS`; it overrides ``indices``): the maps are memory-bound,
     so asking for fewer is faster. ``path="nodes"`` evaluates every node on its own instead of
     using the row structure (same result)."""
-    d = design if design is not None else Design.paper()
-    g = grid if grid is not None else design_grid(d)
+    d = _design_arg(design)
+    g = design_grid(d) if grid is None else _grid_arg(grid)
+    if isinstance(fields, str):  # one field named, not its letters
+        fields = [fields]
     if fields is None and not indices:
         fields = MAP_FIELDS[:4]
     reason, maps = _core.workspace_map(d, g, None if fields is None else list(fields), norm, path)
@@ -124,7 +154,10 @@ def workspace(
 
 @dataclass(frozen=True)
 class GlobalIndices:
-    """Global indices (eqs. 35–37) as means over the workspace nodes of a grid."""
+    """Global indices (eqs. 35–37) as means over the workspace nodes of a grid.
+
+    When the grid holds no workspace node (``poses == 0``) the means are NaN and the ranges
+    None: there is nothing to average or bound."""
 
     poses: int
     area_mm2: float
@@ -133,11 +166,11 @@ class GlobalIndices:
     GER: dict[str, float]
     mean_LCI: float
     mean_LECI: float
-    LCI_range: tuple[float, float]
-    LECI_range: tuple[float, float]
+    LCI_range: tuple[float, float] | None
+    LECI_range: tuple[float, float] | None
     LECI_best_y: float
-    y_range: tuple[float, float]
-    x_range: tuple[float, float]
+    y_range: tuple[float, float] | None
+    x_range: tuple[float, float] | None
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -148,12 +181,16 @@ class GlobalIndices:
             "GER": dict(self.GER),
             "mean_LCI": self.mean_LCI,
             "mean_LECI": self.mean_LECI,
-            "LCI_range": list(self.LCI_range),
-            "LECI_range": list(self.LECI_range),
+            "LCI_range": _listed(self.LCI_range),
+            "LECI_range": _listed(self.LECI_range),
             "LECI_best_y": self.LECI_best_y,
-            "y_range": list(self.y_range),
-            "x_range": list(self.x_range),
+            "y_range": _listed(self.y_range),
+            "x_range": _listed(self.x_range),
         }
+
+
+def _listed(r: tuple[float, float] | None) -> list[float] | None:
+    return None if r is None else list(r)
 
 
 def global_indices(
@@ -166,9 +203,13 @@ def global_indices(
     """GEC, GEP, GER per DOF and the workspace figures, as a streaming reduction (no per-node
     arrays). Defaults: the paper's prototype on :meth:`Grid.paper`, which reproduces the
     published 1.8565, 0.8336, 1.7093 (Tx) and 1.1585, 0.5305, 0.6606 (Ty)."""
-    d = design if design is not None else Design.paper()
-    g = grid if grid is not None else Grid.paper()
+    d = _design_arg(design)
+    g = Grid.paper() if grid is None else _grid_arg(grid)
     r = _core.global_indices_of(d, g, norm, path)
+
+    def span(key: str) -> tuple[float, float] | None:
+        return (r[key][0], r[key][1]) if r["poses"] else None
+
     return GlobalIndices(
         poses=r["poses"],
         area_mm2=r["area_mm2"],
@@ -177,11 +218,11 @@ def global_indices(
         GER={"Tx/Ty": r["GER"][0], "Ty/Tx": r["GER"][1]},
         mean_LCI=r["mean_LCI"],
         mean_LECI=r["mean_LECI"],
-        LCI_range=tuple(r["LCI_range"]),
-        LECI_range=tuple(r["LECI_range"]),
+        LCI_range=span("LCI_range"),
+        LECI_range=span("LECI_range"),
         LECI_best_y=r["LECI_best_y"],
-        y_range=tuple(r["y_range"]),
-        x_range=tuple(r["x_range"]),
+        y_range=span("y_range"),
+        x_range=span("x_range"),
     )
 
 
@@ -198,6 +239,6 @@ def exact_workspace(
 ) -> ExactWorkspace | None:
     """Y bounds by bisection and area by adaptive quadrature of the row widths; the grid area
     approaches it as the step shrinks. None when the design has no workspace."""
-    d = design if design is not None else Design.paper()
-    r = _core.exact_workspace_of(d, y_max)
+    d = _design_arg(design)
+    r = _core.exact_workspace_of(d, None if y_max is None else _real("y_max", y_max))
     return None if r is None else ExactWorkspace((r[0][0], r[0][1]), r[1])

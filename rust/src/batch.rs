@@ -5,13 +5,16 @@
 //! first touch of a page happens on the thread that fills it; nothing is staged in a Vec and
 //! unzipped. Each chunk runs a straight-line loop over [`solve_ik`] / [`solve_fk`] (inlined,
 //! with the library-free `atan2` of `trig.rs`) that LLVM vectorises, compiled per instruction
-//! set (`simd.rs`). The finiteness check of the input is fused into the same pass.
+//! set (`simd.rs`). The check of the input (finite, within ±[`MAX_COORDINATE`]) is fused into the
+//! same pass.
 //!
 //! The only constraint that is not straight-line code is the rod interference of designs whose
 //! limbs share a plane (segment distances); it runs as a second, scalar pass over the chunk.
 
+use crate::cancel::Cancel;
 use crate::constraints::{height_interference, height_placement, interference, placement, strokes};
 use crate::design::Design;
+use crate::error::MAX_COORDINATE;
 use crate::kinematics::{rod_run, solve_fk, solve_ik, AssemblyMode};
 use crate::reason::Reason;
 use crate::simd::multiversion;
@@ -39,12 +42,21 @@ impl Columns<'_> {
 /// The inverse kinematics of `points` (x_P, y_P interleaved, C order of an (n, 2) array) into
 /// `out`, with every joint limit when `check_limits`. Runs on rayon when `parallel`.
 ///
-/// Returns `Err(k)` with the flat index of the first non-finite input; `out` is then unspecified.
+/// Returns `Err(k)` with the flat index of the first input that is not a finite number within
+/// ±[`MAX_COORDINATE`]; `out` is then unspecified. Once `cancel` is set the chunks not yet begun
+/// are skipped, and `out` is unspecified too: the caller reads `cancel` afterwards.
 ///
 /// # Panics
 /// When `points.len()` is not twice the length of every output column.
-pub fn ik(d: &Design, points: &[f64], check_limits: bool, out: Columns<'_>, parallel: bool) -> Result<(), usize> {
-    run(points, out, parallel, |p, [a, b, c, e], r| {
+pub fn ik(
+    d: &Design,
+    points: &[f64],
+    check_limits: bool,
+    out: Columns<'_>,
+    parallel: bool,
+    cancel: &Cancel,
+) -> Result<(), usize> {
+    run(points, out, parallel, cancel, |p, [a, b, c, e], r| {
         let finite = ik_chunk(d, p, check_limits, a, b, c, e, r);
         if check_limits && d.limbs_coplanar() {
             // The scalar pass: interference of the reachable points, from their height alone as
@@ -73,8 +85,9 @@ pub fn fk(
     check_limits: bool,
     out: Columns<'_>,
     parallel: bool,
+    cancel: &Cancel,
 ) -> Result<(), usize> {
-    run(joints, out, parallel, |p, [a, b, c, e], r| {
+    run(joints, out, parallel, cancel, |p, [a, b, c, e], r| {
         let finite = fk_chunk(d, p, mode, check_limits, a, b, c, e, r);
         if check_limits && d.limbs_coplanar() {
             for (i, code) in r.iter_mut().enumerate() {
@@ -94,10 +107,11 @@ pub fn fk(
 type Chunk<'a> = (&'a [f64], [&'a mut [f64]; 4], &'a mut [u32]);
 
 /// Splits input and outputs into matching chunks and runs `f` on each (in parallel when asked).
-fn run<F>(input: &[f64], out: Columns<'_>, parallel: bool, f: F) -> Result<(), usize>
+fn run<F>(input: &[f64], out: Columns<'_>, parallel: bool, cancel: &Cancel, f: F) -> Result<(), usize>
 where
     F: Fn(&[f64], [&mut [f64]; 4], &mut [u32]) -> bool + Sync,
 {
+    let f = |p: &[f64], v: [&mut [f64]; 4], r: &mut [u32]| cancel.is_cancelled() || f(p, v, r);
     let n = out.len();
     assert!(input.len() == 2 * n && out.values.iter().all(|v| v.len() == n), "one output row per input row");
     let Columns { values: [a, b, c, e], reason } = out;
@@ -127,12 +141,12 @@ where
     if finite {
         Ok(())
     } else {
-        Err(input.iter().position(|v| !v.is_finite()).expect("a non-finite input was seen"))
+        Err(input.iter().position(|v| !(v.abs() <= MAX_COORDINATE)).expect("an input out of range was seen"))
     }
 }
 
 multiversion! {
-    /// One chunk of [`ik`] without the interference: true when every input was finite.
+    /// One chunk of [`ik`] without the interference: true when every input was in range.
     #[allow(clippy::too_many_arguments)]
     fn ik_chunk(d: &Design, p: &[f64], check: bool, a: &mut [f64], b: &mut [f64], t1: &mut [f64], t2: &mut [f64], r: &mut [u32]) -> bool {
         let mut finite = true;
@@ -140,7 +154,7 @@ multiversion! {
         let rows = p.chunks_exact(2).zip(a.iter_mut().zip(b.iter_mut())).zip(t1.iter_mut().zip(t2.iter_mut())).zip(r);
         for (((pt, (a, b)), (t1, t2)), r) in rows {
             let (x, y) = (pt[0], pt[1]);
-            finite &= x.is_finite() & y.is_finite();
+            finite &= (x.abs() <= MAX_COORDINATE) & (y.abs() <= MAX_COORDINATE);
             let (q, reach) = solve_ik(d, x, y);
             let code = if check && reach.is_ok() {
                 let (c1, c2) = (rod_run(d.l2, y), rod_run(d.l4, y));
@@ -160,14 +174,14 @@ multiversion! {
 }
 
 multiversion! {
-    /// One chunk of [`fk`] without the interference: true when every input was finite.
+    /// One chunk of [`fk`] without the interference: true when every input was in range.
     #[allow(clippy::too_many_arguments)]
     fn fk_chunk(d: &Design, p: &[f64], mode: AssemblyMode, check: bool, x: &mut [f64], y: &mut [f64], t1: &mut [f64], t2: &mut [f64], r: &mut [u32]) -> bool {
         let mut finite = true;
         let rows = p.chunks_exact(2).zip(x.iter_mut().zip(y.iter_mut())).zip(t1.iter_mut().zip(t2.iter_mut())).zip(r);
         for (((pt, (x, y)), (t1, t2)), r) in rows {
             let (xa, xb) = (pt[0], pt[1]);
-            finite &= xa.is_finite() & xb.is_finite();
+            finite &= (xa.abs() <= MAX_COORDINATE) & (xb.abs() <= MAX_COORDINATE);
             let (q, assembly) = solve_fk(d, xa, xb, mode);
             let code = if check && assembly.is_ok() {
                 strokes(d, xa, xb) | placement(d, q.x_p, xa, xb, q.theta1, q.theta2)
@@ -224,7 +238,7 @@ mod tests {
             let p = points(&d, n);
             for (check_limits, parallel) in [(true, true), (false, true), (true, false)] {
                 let (mut v, mut r) = columns(n);
-                ik(&d, &p, check_limits, cols(&mut v, &mut r), parallel).unwrap();
+                ik(&d, &p, check_limits, cols(&mut v, &mut r), parallel, &crate::cancel::NEVER).unwrap();
                 for i in 0..n {
                     let (q, reach) = solve_ik(&d, p[2 * i], p[2 * i + 1]);
                     let want = if check_limits && reach.is_ok() { check_ik(&d, &q) } else { reach };
@@ -240,7 +254,7 @@ mod tests {
                 let m = joints.len() / 2;
                 for mode in [AssemblyMode::Up, AssemblyMode::Down] {
                     let (mut w, mut s) = columns(m);
-                    fk(&d, &joints, mode, check_limits, cols(&mut w, &mut s), parallel).unwrap();
+                    fk(&d, &joints, mode, check_limits, cols(&mut w, &mut s), parallel, &crate::cancel::NEVER).unwrap();
                     for i in 0..m {
                         let (q, asm) = solve_fk(&d, joints[2 * i], joints[2 * i + 1], mode);
                         let want = if check_limits && asm.is_ok() { check(&d, &q) } else { asm };
@@ -256,14 +270,29 @@ mod tests {
     }
 
     #[test]
-    fn the_first_non_finite_input_is_named() {
+    fn the_first_input_out_of_range_is_named() {
         let d = Design::paper();
-        let mut p = points(&d, 2 * CHUNK);
-        p[2 * CHUNK + 7] = f64::NAN;
-        p[2 * CHUNK + 9] = f64::INFINITY;
-        let (mut v, mut r) = columns(2 * CHUNK);
-        assert_eq!(ik(&d, &p, true, cols(&mut v, &mut r), true), Err(2 * CHUNK + 7));
-        let (mut v, mut r) = columns(2 * CHUNK);
-        assert_eq!(fk(&d, &p, AssemblyMode::Up, false, cols(&mut v, &mut r), false), Err(2 * CHUNK + 7));
+        let never = &crate::cancel::NEVER;
+        for bad in [f64::NAN, f64::INFINITY, -2.0 * MAX_COORDINATE] {
+            let mut p = points(&d, 2 * CHUNK);
+            p[2 * CHUNK + 7] = bad;
+            p[2 * CHUNK + 9] = f64::INFINITY;
+            let (mut v, mut r) = columns(2 * CHUNK);
+            assert_eq!(ik(&d, &p, true, cols(&mut v, &mut r), true, never), Err(2 * CHUNK + 7));
+            let (mut v, mut r) = columns(2 * CHUNK);
+            assert_eq!(fk(&d, &p, AssemblyMode::Up, false, cols(&mut v, &mut r), false, never), Err(2 * CHUNK + 7));
+        }
+    }
+
+    #[test]
+    fn a_cancelled_batch_skips_its_chunks() {
+        let d = Design::paper();
+        let p = points(&d, 4 * CHUNK);
+        let (mut v, mut r) = columns(4 * CHUNK);
+        r.fill(u32::MAX);
+        let cancel = Cancel::new();
+        cancel.cancel();
+        assert_eq!(ik(&d, &p, true, cols(&mut v, &mut r), true, &cancel), Ok(()));
+        assert!(r.iter().all(|&c| c == u32::MAX), "no chunk ran");
     }
 }

@@ -4,7 +4,7 @@
 //! A1A2A4A3 of rod length L2 and bar length 2·L3), limb B the right one (B5, B1B2B4B3, L4, 2·L5).
 //! L6 is the X distance from A4 (or B2) to the platform point P; it may be negative.
 
-use crate::error::{finite, Error, Result};
+use crate::error::{finite, num, sci, Error, Result, MAX_LENGTH, MIN_LENGTH};
 use std::f64::consts::PI;
 
 /// An interval of a joint variable, both ends inclusive.
@@ -106,7 +106,7 @@ impl Design {
             return Err(Error::invalid(
                 "L1",
                 l1,
-                format!("must be at least max(2·L3 + L5, L3 + 2·L5) = {need} mm for the default strokes; or give the stroke ranges"),
+                format!("must be at least max(2·L3 + L5, L3 + 2·L5) = {} mm for the default strokes; or give the stroke ranges", num(need)),
             ));
         }
         d.validate()?;
@@ -120,14 +120,27 @@ impl Design {
     }
 
     fn validate_lengths(&self) -> Result<()> {
+        let bounds = format!("must be between {} and {} mm", sci(MIN_LENGTH), sci(MAX_LENGTH));
         for (name, v) in [("L1", self.l1), ("L2", self.l2), ("L3", self.l3), ("L4", self.l4), ("L5", self.l5)] {
             if !(finite(name, v)? > 0.0) {
                 return Err(Error::invalid(name, v, "must be > 0 mm"));
             }
+            if !(MIN_LENGTH..=MAX_LENGTH).contains(&v) {
+                return Err(Error::invalid(name, v, bounds));
+            }
         }
-        finite("L6", self.l6)?;
+        if !(finite("L6", self.l6)?.abs() <= MAX_LENGTH) {
+            return Err(Error::invalid("L6", self.l6, format!("must be within ±{} mm", sci(MAX_LENGTH))));
+        }
         if !(finite("rod_diameter", self.rod_diameter)? >= 0.0) {
             return Err(Error::invalid("rod_diameter", self.rod_diameter, "must be >= 0 mm"));
+        }
+        if !(self.rod_diameter <= MAX_LENGTH) {
+            return Err(Error::invalid(
+                "rod_diameter",
+                self.rod_diameter,
+                format!("must be at most {} mm", sci(MAX_LENGTH)),
+            ));
         }
         Ok(())
     }
@@ -136,7 +149,11 @@ impl Design {
         for (name, r) in [("x_A5_range", self.x_a5_range), ("x_B5_range", self.x_b5_range)] {
             check_range(name, r)?;
             if r[0] < 0.0 || r[1] > self.l1 {
-                return Err(Error::invalid(name, fmt_range(r), format!("must lie within [0, L1] = [0, {}]", self.l1)));
+                return Err(Error::invalid(
+                    name,
+                    fmt_range(r),
+                    format!("must lie within [0, L1] = [0, {}]", num(self.l1)),
+                ));
             }
         }
         for (name, r) in [("theta1_range", self.theta1_range), ("theta2_range", self.theta2_range)] {
@@ -170,7 +187,7 @@ fn check_range(name: &str, r: Range) -> Result<()> {
 }
 
 pub(crate) fn fmt_range(r: Range) -> String {
-    format!("[{}, {}]", r[0], r[1])
+    format!("[{}, {}]", num(r[0]), num(r[1]))
 }
 
 #[cfg(test)]

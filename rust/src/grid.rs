@@ -3,10 +3,18 @@
 //! The anchor makes half-integer grids expressible: the paper's global indices use x_P on
 //! 22.5, 23.5, …, 172.5 (anchor 0.5) and y_P on integers (ERRATA, grid of the global indices).
 
-use crate::error::{finite, Error, Result};
+use crate::design::fmt_range;
+use crate::error::{coordinate, finite, num, Error, Result};
 
-/// The largest grid a map call accepts (nodes); a global reduction streams and has no such cap.
+/// The largest grid a map call accepts (nodes).
 pub const MAX_MAP_NODES: u64 = 200_000_000;
+
+/// The most nodes a reduction over every node (the node path) accepts: 10¹², some ten minutes of
+/// work on a few cores. The row path, one evaluation per row, has only the per-axis cap.
+pub const MAX_REDUCTION_NODES: u64 = 1_000_000_000_000;
+
+/// The most nodes along one axis.
+pub const MAX_AXIS_NODES: u64 = 100_000_000;
 
 /// A grid of nodes (x_i, y_j), i < nx, j < ny, stored row-major by y.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +42,8 @@ impl Grid {
         if !(finite("step", step)? > 0.0) {
             return Err(Error::invalid("step", step, "must be > 0 mm"));
         }
+        coordinate("x_anchor", anchor[0])?;
+        coordinate("y_anchor", anchor[1])?;
         let (kx0, nx) = axis("x_range", x_range, step, finite("x_anchor", anchor[0])?)?;
         let (ky0, ny) = axis("y_range", y_range, step, finite("y_anchor", anchor[1])?)?;
         Ok(Grid { step, x_anchor: anchor[0], y_anchor: anchor[1], kx0, ky0, nx, ny })
@@ -77,30 +87,67 @@ impl Grid {
         }
         Ok(())
     }
+
+    /// Refuses grids whose every-node reduction would run for hours.
+    pub fn check_reduction_size(&self) -> Result<()> {
+        if self.len() > MAX_REDUCTION_NODES {
+            return Err(Error::invalid(
+                "grid",
+                format!("{} x {} nodes", self.nx, self.ny),
+                format!(
+                    "{} nodes: a reduction over every node takes at most {} (hours of work beyond); use a \
+                     coarser step, or path=\"rows\", which evaluates each row once",
+                    num(self.len() as f64),
+                    num(MAX_REDUCTION_NODES as f64)
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 fn axis(name: &str, r: [f64; 2], step: f64, anchor: f64) -> Result<(i64, usize)> {
+    let shown = fmt_range(r);
     if !(r[0].is_finite() && r[1].is_finite()) {
-        return Err(Error::invalid(name, format!("[{}, {}]", r[0], r[1]), "ends must be finite numbers"));
+        return Err(Error::invalid(name, shown, "ends must be finite numbers"));
     }
+    coordinate(name, r[0]).and(coordinate(name, r[1]))?;
     if r[0] > r[1] {
-        return Err(Error::invalid(name, format!("[{}, {}]", r[0], r[1]), "must be ordered (low <= high)"));
+        return Err(Error::invalid(name, shown, "must be ordered (low <= high)"));
     }
     let k0 = ((r[0] - anchor) / step - 1e-9).ceil();
     let k1 = ((r[1] - anchor) / step + 1e-9).floor();
+    // Node k sits at anchor + k·step; beyond 2^53 steps from the anchor k is no longer exact.
+    if !(k0.abs().max(k1.abs()) <= 1e15) {
+        return Err(Error::invalid(
+            name,
+            shown,
+            format!(
+                "lies {} steps of {} mm from the anchor {}; the nodes must lie within 1e15 steps of it                  (an anchor near the range)",
+                num(k0.abs().max(k1.abs())),
+                num(step),
+                num(anchor)
+            ),
+        ));
+    }
     let n = k1 - k0 + 1.0;
     if !(n >= 1.0) {
         return Err(Error::invalid(
             name,
-            format!("[{}, {}]", r[0], r[1]),
-            format!("holds no node of step {step} anchored at {anchor} (empty grid)"),
+            shown,
+            format!("holds no node of step {} mm anchored at {} (empty grid)", num(step), num(anchor)),
         ));
     }
-    if n > 1e8 || k0.abs() > 1e15 {
+    if n > MAX_AXIS_NODES as f64 {
         return Err(Error::invalid(
             name,
-            format!("[{}, {}]", r[0], r[1]),
-            format!("has {n} nodes of step {step}; at most 1e8 per axis"),
+            shown,
+            format!(
+                "has {} nodes of step {} mm; at most {} per axis: use a coarser step",
+                num(n),
+                num(step),
+                num(MAX_AXIS_NODES as f64)
+            ),
         ));
     }
     Ok((k0 as i64, n as usize))

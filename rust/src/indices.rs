@@ -115,21 +115,29 @@ impl ErrorIndices {
     }
 }
 
-/// ‖M‖ ‖M⁺‖ for any λ×n matrix (eq. 31), by SVD. Infinite when M is rank deficient (its
-/// smallest singular value below `1e-12 σ_max`), where the condition index diverges.
+/// ‖M‖ ‖M⁺‖ for any λ×n matrix (eq. 31), by SVD. Infinite when M is numerically rank
+/// deficient: its smallest singular value at most `max(λ, n) ε σ_max` (NumPy's `matrix_rank`
+/// tolerance), where the condition index diverges; also for a non-finite M.
+///
+/// M is scaled by its largest entry first (the index is scale-free), so that entries near the
+/// overflow threshold neither overflow the SVD nor the sums of squares.
 pub fn condition_index(m: &DMatrix<f64>, norm: Norm) -> f64 {
-    let sv = m.singular_values();
-    let smax = sv.max();
-    let smin = sv.min();
-    if !(smax > 0.0) || smin <= 1e-12 * smax {
+    let scale = m.amax();
+    if !(scale > 0.0 && scale.is_finite()) {
+        return f64::INFINITY;
+    }
+    let sv = (m / scale).singular_values();
+    let (smax, smin) = (sv.max(), sv.min());
+    if !(smin > m.nrows().max(m.ncols()) as f64 * f64::EPSILON * smax) {
         return f64::INFINITY;
     }
     match norm {
         Norm::Spectral => smax / smin,
         Norm::Frobenius => {
-            let a: f64 = sv.iter().map(|s| s * s).sum();
-            let b: f64 = sv.iter().map(|s| 1.0 / (s * s)).sum();
-            (a * b).sqrt()
+            // √(Σσ²) √(Σσ⁻²), each sum scaled by its largest term.
+            let a: f64 = sv.iter().map(|s| (s / smax).powi(2)).sum();
+            let b: f64 = sv.iter().map(|s| (smin / s).powi(2)).sum();
+            (a * b).sqrt() * (smax / smin)
         }
     }
 }
@@ -182,6 +190,14 @@ impl ErrorModel {
             })?;
         let j_le = &inv * j_les;
         let j_ae = j_aes.map(|a| &inv * a);
+        let overflows = |m: &DMatrix<f64>| m.iter().any(|v| !v.is_finite());
+        if overflows(&j_le) || j_ae.as_ref().is_some_and(overflows) {
+            return Err(Error::invalid(
+                "J_XE",
+                "a nearly singular matrix",
+                "J_XE⁻¹ J_LES (or J_AES) overflows: the pose is (nearly) singular",
+            ));
+        }
         let j_e = match &j_ae {
             Some(a) => {
                 let mut e = DMatrix::zeros(lam, j_le.ncols() + a.ncols());

@@ -12,6 +12,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod batch;
+pub mod cancel;
 pub mod constraints;
 pub mod design;
 pub mod error;

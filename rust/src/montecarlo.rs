@@ -7,7 +7,9 @@
 //! perturbed lengths, so a sample's pose error carries every order of the perturbation, not
 //! only the linear term J_E δ that the error indices predict.
 
+use crate::cancel::Cancel;
 use crate::design::Design;
+use crate::error::Result;
 use crate::kinematics::{solve_fk, AssemblyMode};
 use crate::reason::Reason;
 use rayon::prelude::*;
@@ -46,6 +48,8 @@ pub fn fk_perturbed_one(d: &Design, joints: [f64; 2], delta: &[f64; 7], mode: As
 /// [`fk_perturbed_one`] over paired samples (`joints[k]`, `deltas[k]`), in parallel for long
 /// batches. The output is in the input order whatever the scheduling.
 ///
+/// Stops early with [`crate::Error::Interrupted`] once `cancel` is set.
+///
 /// # Panics
 /// When the two slices differ in length (the Python wrapper checks this first).
 pub fn fk_perturbed(
@@ -53,14 +57,22 @@ pub fn fk_perturbed(
     joints: &[[f64; 2]],
     deltas: &[[f64; 7]],
     mode: AssemblyMode,
-) -> Vec<([f64; 2], Reason)> {
+    cancel: &Cancel,
+) -> Result<Vec<([f64; 2], Reason)>> {
     assert_eq!(joints.len(), deltas.len(), "one perturbation per joint pair");
-    let one = |(q, e): (&[f64; 2], &[f64; 7])| fk_perturbed_one(d, *q, e, mode);
-    if joints.len() >= PARALLEL_THRESHOLD {
+    let one = |(q, e): (&[f64; 2], &[f64; 7])| {
+        if cancel.is_cancelled() {
+            ([f64::NAN; 2], Reason::NO_ASSEMBLY)
+        } else {
+            fk_perturbed_one(d, *q, e, mode)
+        }
+    };
+    let out = if joints.len() >= PARALLEL_THRESHOLD {
         joints.par_iter().zip(deltas.par_iter()).map(one).collect()
     } else {
         joints.iter().zip(deltas.iter()).map(one).collect()
-    }
+    };
+    cancel.check().map(|_| out)
 }
 
 #[cfg(test)]
@@ -118,7 +130,7 @@ mod tests {
         let joints = vec![[q.x_a5, q.x_b5]; n];
         let deltas: Vec<[f64; 7]> =
             (0..n).map(|k| std::array::from_fn(|j| ((k * 7 + j) as f64 * 0.37).sin() * 0.5)).collect();
-        let out = fk_perturbed(&d, &joints, &deltas, AssemblyMode::Up);
+        let out = fk_perturbed(&d, &joints, &deltas, AssemblyMode::Up, &crate::cancel::NEVER).unwrap();
         for k in [0, 1, n / 2, n - 1] {
             assert_eq!(out[k].0, fk_perturbed_one(&d, joints[k], &deltas[k], AssemblyMode::Up).0);
         }

@@ -7,9 +7,10 @@
 #![allow(non_snake_case)]
 
 use crate::batch;
+use crate::cancel::Cancel;
 use crate::constraints::{check, check_ik, eq22_distance, interference_distance, rods};
 use crate::design::Design;
-use crate::error::{finite, Error};
+use crate::error::{coordinate, finite, num, sci, Error, MAX_LENGTH};
 use crate::grid::Grid;
 use crate::indices::{condition_index, error_jacobian, lci, lci_eq24, lec, lep, ErrorIndices, ErrorModel, Norm};
 use crate::kinematics::{jacobian, jq_jx, solve_fk, solve_ik, AssemblyMode, Configuration};
@@ -20,7 +21,7 @@ use crate::workspace::{
 };
 use nalgebra::DMatrix;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
@@ -33,6 +34,7 @@ impl From<Error> for PyErr {
         match &e {
             Error::Unreachable { reason, .. } => UnreachableError::new_err((e.to_string(), reason.0)),
             Error::OutOfMemory { .. } => PyMemoryError::new_err(e.to_string()),
+            Error::Interrupted => PyKeyboardInterrupt::new_err(e.to_string()),
             _ => PyValueError::new_err(e.to_string()),
         }
     }
@@ -41,8 +43,93 @@ impl From<Error> for PyErr {
 /// Batches at least this long release the GIL and run on rayon.
 const PARALLEL_THRESHOLD: usize = 4096;
 
+/// How often a long call without the GIL looks at Python's signal handlers (Ctrl-C).
+const SIGNAL_POLL: std::time::Duration = std::time::Duration::from_millis(20);
+
+/// Runs `work` on the rayon pool without the GIL while this thread runs Python's signal
+/// handlers every [`SIGNAL_POLL`] (`PyErr_CheckSignals`, a no-op outside the main thread). When a
+/// handler raises (Ctrl-C's `KeyboardInterrupt`, a CLI's SIGTERM handler), the work is cancelled
+/// through its [`Cancel`] flag, awaited (the loops read it per row or chunk, so within a few
+/// milliseconds), and the handler's exception is returned: a long call stops as Python code
+/// does, instead of deferring Ctrl-C until it returns.
+pub(crate) fn interruptible<T: Send>(py: Python<'_>, work: impl FnOnce(&Cancel) -> T + Send) -> PyResult<T> {
+    use std::sync::mpsc::{sync_channel, RecvTimeoutError};
+    let cancel = Cancel::new();
+    let mut raised: Option<PyErr> = None;
+    let done = py.detach(|| {
+        let (tx, rx) = sync_channel(1);
+        rayon::in_place_scope(|s| {
+            let cancel = &cancel;
+            s.spawn(move |_| {
+                let _ = tx.send(work(cancel));
+            });
+            loop {
+                match rx.recv_timeout(SIGNAL_POLL) {
+                    Ok(v) => return Some(v),
+                    // The worker panicked; the scope re-raises its panic on exit.
+                    Err(RecvTimeoutError::Disconnected) => return None,
+                    Err(RecvTimeoutError::Timeout) if raised.is_none() => {
+                        if let Err(e) = Python::attach(|py| py.check_signals()) {
+                            raised = Some(e);
+                            cancel.cancel();
+                        }
+                    }
+                    Err(RecvTimeoutError::Timeout) => {}
+                }
+            }
+        })
+    });
+    match (raised, done) {
+        (Some(e), _) => Err(e),
+        (None, Some(v)) => Ok(v),
+        (None, None) => Err(PyRuntimeError::new_err("planar2t: a worker thread failed")),
+    }
+}
+
+/// [`interruptible`] for core calls that return the crate's `Result`.
+pub(crate) fn interruptible_result<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&Cancel) -> crate::error::Result<T> + Send,
+) -> PyResult<T> {
+    Ok(interruptible(py, work)??)
+}
+
 // ---------------------------------------------------------------------------------------------
 // Design and Grid
+
+/// A real-number argument: a float or an int, never a bool (`Design(L1=True)` is a slip, not
+/// 1 mm).
+#[derive(Clone, Copy)]
+struct Real(f64);
+
+impl<'py> FromPyObject<'_, 'py> for Real {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'_, 'py, PyAny>) -> PyResult<Self> {
+        if obj.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(PyTypeError::new_err(format!("expected a number (mm or rad), got the bool {}", obj.repr()?)));
+        }
+        Ok(Real(obj.extract::<f64>()?))
+    }
+}
+
+/// A limb's plane index: an int (not a bool) that fits in 32 bits.
+#[derive(Clone, Copy)]
+struct Plane(i32);
+
+impl<'py> FromPyObject<'_, 'py> for Plane {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'_, 'py, PyAny>) -> PyResult<Self> {
+        let shown = obj.repr()?;
+        let bad =
+            || PyValueError::new_err(format!("limb_planes: {shown} is not a plane index (an int in [-2**31, 2**31))"));
+        if obj.is_instance_of::<pyo3::types::PyBool>() || !obj.is_instance_of::<pyo3::types::PyInt>() {
+            return Err(PyTypeError::new_err(format!("limb_planes: expected ints, got {}", obj.repr()?)));
+        }
+        obj.extract::<i64>().ok().and_then(|v| i32::try_from(v).ok()).map(Plane).ok_or_else(bad)
+    }
+}
 
 /// A 2-PPa design (mm, rad); ``Design()`` is the paper's prototype.
 #[pyclass(name = "Design", module = "planar2t._core", frozen, eq, subclass)]
@@ -54,27 +141,31 @@ pub struct PyDesign {
 #[pymethods]
 impl PyDesign {
     #[new]
-    #[pyo3(signature = (L1=195.0, L2=100.0, L3=22.5, L4=None, L5=None, L6=None, rod_diameter=4.0,
-        x_A5_range=None, x_B5_range=None, theta1_range=None, theta2_range=None, limb_planes=(0, 1)))]
+    #[pyo3(signature = (L1=Real(195.0), L2=Real(100.0), L3=Real(22.5), L4=None, L5=None, L6=None, rod_diameter=Real(4.0),
+        x_A5_range=None, x_B5_range=None, theta1_range=None, theta2_range=None, limb_planes=(Plane(0), Plane(1))),
+        text_signature = "(L1=195.0, L2=100.0, L3=22.5, L4=None, L5=None, L6=None, rod_diameter=4.0, x_A5_range=None, \
+        x_B5_range=None, theta1_range=None, theta2_range=None, limb_planes=(0, 1))")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        L1: f64,
-        L2: f64,
-        L3: f64,
-        L4: Option<f64>,
-        L5: Option<f64>,
-        L6: Option<f64>,
-        rod_diameter: f64,
-        x_A5_range: Option<(f64, f64)>,
-        x_B5_range: Option<(f64, f64)>,
-        theta1_range: Option<(f64, f64)>,
-        theta2_range: Option<(f64, f64)>,
-        limb_planes: (i32, i32),
+        L1: Real,
+        L2: Real,
+        L3: Real,
+        L4: Option<Real>,
+        L5: Option<Real>,
+        L6: Option<Real>,
+        rod_diameter: Real,
+        x_A5_range: Option<(Real, Real)>,
+        x_B5_range: Option<(Real, Real)>,
+        theta1_range: Option<(Real, Real)>,
+        theta2_range: Option<(Real, Real)>,
+        limb_planes: (Plane, Plane),
     ) -> PyResult<Self> {
-        let (l4, l5) = (L4.unwrap_or(L2), L5.unwrap_or(L3));
-        let l6 = L6.unwrap_or(-L3);
-        let ranges = [x_A5_range, x_B5_range, theta1_range, theta2_range].map(|r| r.map(|(a, b)| [a, b]));
-        let d = Design::with_ranges(L1, L2, L3, l4, l5, l6, rod_diameter, [limb_planes.0, limb_planes.1], ranges)?;
+        let (l2, l3) = (L2.0, L3.0);
+        let (l4, l5) = (L4.map_or(l2, |v| v.0), L5.map_or(l3, |v| v.0));
+        let l6 = L6.map_or(-l3, |v| v.0);
+        let ranges = [x_A5_range, x_B5_range, theta1_range, theta2_range].map(|r| r.map(|(a, b)| [a.0, b.0]));
+        let planes = [limb_planes.0 .0, limb_planes.1 .0];
+        let d = Design::with_ranges(L1.0, l2, l3, l4, l5, l6, rod_diameter.0, planes, ranges)?;
         Ok(PyDesign { inner: d })
     }
 
@@ -214,9 +305,11 @@ pub struct PyGrid {
 #[pymethods]
 impl PyGrid {
     #[new]
-    #[pyo3(signature = (x_range, y_range, step=1.0, x_anchor=0.0, y_anchor=0.0))]
-    fn new(x_range: (f64, f64), y_range: (f64, f64), step: f64, x_anchor: f64, y_anchor: f64) -> PyResult<Self> {
-        Ok(PyGrid { inner: Grid::new([x_range.0, x_range.1], [y_range.0, y_range.1], step, [x_anchor, y_anchor])? })
+    #[pyo3(signature = (x_range, y_range, step=Real(1.0), x_anchor=Real(0.0), y_anchor=Real(0.0)),
+        text_signature = "(x_range, y_range, step=1.0, x_anchor=0.0, y_anchor=0.0)")]
+    fn new(x_range: (Real, Real), y_range: (Real, Real), step: Real, x_anchor: Real, y_anchor: Real) -> PyResult<Self> {
+        let (xr, yr) = ([x_range.0 .0, x_range.1 .0], [y_range.0 .0, y_range.1 .0]);
+        Ok(PyGrid { inner: Grid::new(xr, yr, step.0, [x_anchor.0, y_anchor.0])? })
     }
 
     /// The grid of the paper's global indices (ERRATA): 1 mm, x_P ∈ {22.5, …, 172.5},
@@ -289,7 +382,15 @@ impl PyGrid {
 // Arguments
 
 fn point(x: f64, y: f64) -> PyResult<(f64, f64)> {
-    Ok((finite("x_P", x)?, finite("y_P", y)?))
+    Ok((coordinate("x_P", x)?, coordinate("y_P", y)?))
+}
+
+/// The configuration at (0, y_P) for what does not depend on x_P (J_Q, J_X, J, the indices,
+/// the singularity class, the rod distance: the mechanism translates along the rail). Taken there,
+/// they are the workspace rows' values to the bit, and a large x_P cannot round them away.
+fn local_configuration(d: &Design, x_P: f64, y_P: f64) -> PyResult<Configuration> {
+    let (_, y) = point(x_P, y_P)?;
+    configuration(d, 0.0, y)
 }
 
 fn mode_arg(mode: &str) -> PyResult<AssemblyMode> {
@@ -425,7 +526,7 @@ fn fill_columns<'py>(
     name: &str,
     input: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
-    fill: impl FnOnce(&[f64], batch::Columns<'_>, bool) -> Result<(), usize> + Send,
+    fill: impl FnOnce(&[f64], batch::Columns<'_>, bool, &Cancel) -> Result<(), usize> + Send,
 ) -> PyResult<Columns<'py>> {
     let arr = pairs_array(name, input)?;
     let cols = output_columns(py, arr.len() / 2, out)?;
@@ -447,8 +548,15 @@ fn fill_columns<'py>(
     let [a, b, c, e]: [&mut [f64]; 4] = slices.try_into().expect("four columns");
     let out = batch::Columns { values: [a, b, c, e], reason };
     let parallel = flat.len() / 2 >= PARALLEL_THRESHOLD;
-    let res = if parallel { py.detach(|| fill(flat, out, true)) } else { fill(flat, out, false) };
-    res.map_err(|k| PyValueError::new_err(format!("{name}[{}, {}] = {}: must be finite", k / 2, k % 2, flat[k])))?;
+    let res = if parallel {
+        interruptible(py, |cancel| fill(flat, out, true, cancel))?
+    } else {
+        fill(flat, out, false, &crate::cancel::NEVER)
+    };
+    res.map_err(|k| {
+        let rule = format!("must be a finite number within ±{} mm", crate::error::sci(crate::error::MAX_COORDINATE));
+        Error::invalid(format!("{name}[{}, {}]", k / 2, k % 2), flat[k], rule)
+    })?;
     drop((w, r));
     Ok(cols)
 }
@@ -563,7 +671,7 @@ fn ik_batch<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Columns<'py>> {
     let d = design.inner;
-    fill_columns(py, "points", points, out, move |p, c, par| batch::ik(&d, p, check_limits, c, par))
+    fill_columns(py, "points", points, out, move |p, c, par, stop| batch::ik(&d, p, check_limits, c, par, stop))
 }
 
 /// Forward kinematics (eqs. 17–18) of one slider pair (mm) in assembly mode "up" or "down".
@@ -593,7 +701,7 @@ fn fk_batch<'py>(
 ) -> PyResult<Columns<'py>> {
     let d = design.inner;
     let m = mode_arg(mode)?;
-    fill_columns(py, "joints", joints, out, move |p, c, par| batch::fk(&d, p, m, check_limits, c, par))
+    fill_columns(py, "joints", joints, out, move |p, c, par, stop| batch::fk(&d, p, m, check_limits, c, par, stop))
 }
 
 /// The configuration at a point, without joint limits (a singular or out-of-range pose is
@@ -618,12 +726,14 @@ type Matrices3<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bou
 #[pyfunction]
 fn jacobians<'py>(py: Python<'py>, design: &PyDesign, x_P: f64, y_P: f64) -> PyResult<Matrices3<'py>> {
     let d = &design.inner;
-    let q = configuration(d, x_P, y_P)?;
+    let q = local_configuration(d, x_P, y_P)?;
     let (jq, jx) = jq_jx(d, &q);
     let j = jacobian(d, &q);
     if j.iter().flatten().any(|v| !v.is_finite()) {
         return Err(PyValueError::new_err(format!(
-            "(x_P, y_P) = ({x_P}, {y_P}) is a type-I singularity (det J_Q = 0): J is undefined"
+            "(x_P, y_P) = ({}, {}) is a type-I singularity (det J_Q = 0): J is undefined",
+            num(x_P),
+            num(y_P)
         )));
     }
     Ok((mat2(py, jq), mat2(py, jx), mat2(py, j)))
@@ -634,7 +744,7 @@ fn jacobians<'py>(py: Python<'py>, design: &PyDesign, x_P: f64, y_P: f64) -> PyR
 #[pyo3(signature = (design, x_P, y_P, tol=1e-9))]
 fn singularity(design: &PyDesign, x_P: f64, y_P: f64, tol: f64) -> PyResult<(String, String, f64, f64, f64)> {
     let d = &design.inner;
-    let q = configuration(d, x_P, y_P)?;
+    let q = local_configuration(d, x_P, y_P)?;
     classify_singularity(d.l2, d.l4, q.theta1, q.theta2, tol)
 }
 
@@ -649,8 +759,8 @@ fn classify_singularity(
     tol: f64,
 ) -> PyResult<(String, String, f64, f64, f64)> {
     for (n, v) in [("L2", L2), ("L4", L4)] {
-        if !(finite(n, v)? >= 0.0) {
-            return Err(Error::invalid(n, v, "must be >= 0 mm").into());
+        if !(finite(n, v)? >= 0.0 && v <= MAX_LENGTH) {
+            return Err(Error::invalid(n, v, format!("must be between 0 and {} mm", sci(MAX_LENGTH))).into());
         }
     }
     finite("theta1", theta1)?;
@@ -666,9 +776,13 @@ fn classify_singularity(
 #[pyfunction]
 fn local_condition_index(design: &PyDesign, x_P: f64, y_P: f64) -> PyResult<f64> {
     let d = &design.inner;
-    let v = lci(d, &configuration(d, x_P, y_P)?);
+    let v = lci(d, &local_configuration(d, x_P, y_P)?);
     if !v.is_finite() {
-        return Err(PyValueError::new_err(format!("(x_P, y_P) = ({x_P}, {y_P}) is singular: LCI is infinite")));
+        return Err(PyValueError::new_err(format!(
+            "(x_P, y_P) = ({}, {}) is singular: LCI is infinite",
+            num(x_P),
+            num(y_P)
+        )));
     }
     Ok(v)
 }
@@ -677,8 +791,8 @@ fn local_condition_index(design: &PyDesign, x_P: f64, y_P: f64) -> PyResult<f64>
 #[pyfunction]
 fn lci_closed_form(L2: f64, L4: f64, y_P: f64) -> PyResult<f64> {
     for (n, v) in [("L2", L2), ("L4", L4)] {
-        if !(finite(n, v)? > 0.0) {
-            return Err(Error::invalid(n, v, "must be > 0 mm").into());
+        if !(finite(n, v)? > 0.0 && v <= MAX_LENGTH) {
+            return Err(Error::invalid(n, v, format!("must be > 0 and at most {} mm", sci(MAX_LENGTH))).into());
         }
     }
     let y = finite("y_P", y_P)?;
@@ -697,10 +811,12 @@ fn error_jacobian_at<'py>(
     y_P: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let d = &design.inner;
-    let m = error_jacobian(d, &configuration(d, x_P, y_P)?);
+    let m = error_jacobian(d, &local_configuration(d, x_P, y_P)?);
     if m.iter().flatten().any(|v| !v.is_finite()) {
         return Err(PyValueError::new_err(format!(
-            "(x_P, y_P) = ({x_P}, {y_P}) is a type-II singularity: J_XE is singular"
+            "(x_P, y_P) = ({}, {}) is a type-II singularity: J_XE is singular",
+            num(x_P),
+            num(y_P)
         )));
     }
     Ok(m.concat().into_pyarray(py).reshape([2, 7]).expect("14 = 2 x 7"))
@@ -714,9 +830,13 @@ type LocalErrorIndices = (f64, [f64; 2], [f64; 2], [f64; 2]);
 #[pyo3(signature = (design, x_P, y_P, norm="spectral"))]
 fn error_indices_at(design: &PyDesign, x_P: f64, y_P: f64, norm: &str) -> PyResult<LocalErrorIndices> {
     let d = &design.inner;
-    let e = ErrorIndices::at(d, &configuration(d, x_P, y_P)?, norm_arg(norm)?);
+    let e = ErrorIndices::at(d, &local_configuration(d, x_P, y_P)?, norm_arg(norm)?);
     if !e.leci.is_finite() {
-        return Err(PyValueError::new_err(format!("(x_P, y_P) = ({x_P}, {y_P}) is singular: LECI is infinite")));
+        return Err(PyValueError::new_err(format!(
+            "(x_P, y_P) = ({}, {}) is singular: LECI is infinite",
+            num(x_P),
+            num(y_P)
+        )));
     }
     Ok((e.leci, e.lec, e.lep, e.ler))
 }
@@ -759,9 +879,19 @@ fn error_model<'py>(
     out.set_item("J_E", dm(py, &m.j_e))?;
     out.set_item("J_LE", dm(py, &m.j_le))?;
     out.set_item("J_AE", m.j_ae.as_ref().map(|a| dm(py, a)))?;
-    out.set_item("LECI", condition_index(&m.j_e, n))?;
-    out.set_item("LLECI", condition_index(&m.j_le, n))?;
-    out.set_item("LAECI", m.j_ae.as_ref().map(|a| condition_index(a, n)))?;
+    // A rank-deficient J_E has an unbounded index: an error, as at a singular pose.
+    let index = |name: &str, what: &str, m: &DMatrix<f64>| -> PyResult<f64> {
+        let v = condition_index(m, n);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(Error::invalid(what, "a rank-deficient matrix", format!("{name} is unbounded (the pose is singular)"))
+                .into())
+        }
+    };
+    out.set_item("LECI", index("LECI", "J_E", &m.j_e)?)?;
+    out.set_item("LLECI", index("LLECI", "J_LE", &m.j_le)?)?;
+    out.set_item("LAECI", m.j_ae.as_ref().map(|a| index("LAECI", "J_AE", a)).transpose()?)?;
     out.set_item("LEC", lec(&m.j_e).into_pyarray(py))?;
     out.set_item("LEP", lep(&m.j_e).into_pyarray(py))?;
     Ok(out)
@@ -781,7 +911,7 @@ fn rod_segments<'py>(py: Python<'py>, design: &PyDesign, x_P: f64, y_P: f64) -> 
 #[pyfunction]
 fn interference(design: &PyDesign, x_P: f64, y_P: f64) -> PyResult<(f64, f64)> {
     let d = &design.inner;
-    let q = configuration(d, x_P, y_P)?;
+    let q = local_configuration(d, x_P, y_P)?;
     Ok((interference_distance(d, &q), eq22_distance(d, &q)))
 }
 
@@ -834,7 +964,7 @@ fn workspace_map<'py>(
         let mut views: Vec<&mut [f64]> =
             w.iter_mut().map(|m| m.as_slice_mut().expect("a fresh C-contiguous array")).collect();
         let rs = r.as_slice_mut().expect("a fresh C-contiguous array");
-        py.detach(|| search_into(&d, &g, &wanted, n, p, rs, &mut views));
+        interruptible_result(py, |cancel| search_into(&d, &g, &wanted, n, p, rs, &mut views, cancel))?;
     }
     let out = PyDict::new(py);
     for (&k, m) in wanted.iter().zip(maps) {
@@ -855,7 +985,7 @@ fn global_indices_of<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let (d, g) = (design.inner, grid.inner);
     let (n, p) = (norm_arg(norm)?, path_arg(path)?);
-    let gi = py.detach(|| global_indices(&d, &g, n, p));
+    let gi = interruptible_result(py, |cancel| global_indices(&d, &g, n, p, cancel))?;
     let out = PyDict::new(py);
     out.set_item("poses", gi.poses)?;
     out.set_item("area_mm2", gi.area)?;
@@ -1072,7 +1202,7 @@ fn fk_perturbed<'py>(
             q.len()
         )));
     }
-    let rows = py.detach(|| crate::montecarlo::fk_perturbed(&d, &q, &e, m));
+    let rows = interruptible_result(py, |cancel| crate::montecarlo::fk_perturbed(&d, &q, &e, m, cancel))?;
     let (mut x, mut y, mut r) =
         (Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()));
     for (p, reason) in rows {
@@ -1085,6 +1215,9 @@ fn fk_perturbed<'py>(
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // rust-numpy loads NumPy's C API and its borrow checker on first use and panics if that
+    // fails; the first use could be a call that a pending Ctrl-C interrupts. Load both now.
+    numpy::PyArray1::<f64>::zeros(m.py(), 1, false).readwrite();
     m.add_class::<PyDesign>()?;
     m.add_class::<PyGrid>()?;
     m.add_function(wrap_pyfunction!(_design_from_dict, m)?)?;

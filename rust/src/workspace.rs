@@ -8,6 +8,7 @@
 //! order, the interference distance and every local index depend on y_P only, and only the two
 //! stroke limits depend on x_P. A row is then one evaluation plus an interval of nodes.
 
+use crate::cancel::Cancel;
 use crate::constraints::{height_interference, height_placement, strokes};
 use crate::design::Design;
 use crate::error::{Error, Result};
@@ -350,7 +351,7 @@ pub fn map_what(g: &Grid, fields: usize) -> String {
 /// Searches the grid and fills the map fields `fields` (indices into [`MAP_FIELDS`], in any
 /// order; the result holds them in that order). Refuses with [`Error::OutOfMemory`] a map the
 /// allocator cannot hold, instead of aborting.
-pub fn search(d: &Design, g: &Grid, fields: &[usize], norm: Norm, path: Path) -> Result<WorkspaceMap> {
+pub fn search(d: &Design, g: &Grid, fields: &[usize], norm: Norm, path: Path, cancel: &Cancel) -> Result<WorkspaceMap> {
     let n = g.len() as usize;
     let fields: Vec<usize> = fields.iter().copied().filter(|&k| k < MAP_FIELDS.len()).collect();
     let oom = || Error::OutOfMemory { what: map_what(g, fields.len()), bytes: map_bytes(g.len(), fields.len()) };
@@ -366,7 +367,7 @@ pub fn search(d: &Design, g: &Grid, fields: &[usize], norm: Norm, path: Path) ->
         out.push(f);
     }
     let mut views: Vec<&mut [f64]> = out.iter_mut().map(|f| f.as_mut_slice()).collect();
-    search_into(d, g, &fields, norm, path, &mut reason, &mut views);
+    search_into(d, g, &fields, norm, path, &mut reason, &mut views, cancel)?;
     Ok(WorkspaceMap { grid: *g, reason, names: fields.iter().map(|&k| MAP_FIELDS[k]).collect(), fields: out })
 }
 
@@ -380,8 +381,11 @@ pub fn search(d: &Design, g: &Grid, fields: &[usize], norm: Norm, path: Path) ->
 /// by node; the row path writes a row's fields, constant but for the sliders, as slice fills over
 /// the row's stroke interval.
 ///
+/// Stops early with [`Error::Interrupted`] once `cancel` is set (read before each row).
+///
 /// # Panics
 /// When an output's length is not the grid's node count, or `out` and `fields` differ in length.
+#[allow(clippy::too_many_arguments)]
 pub fn search_into(
     d: &Design,
     g: &Grid,
@@ -390,7 +394,8 @@ pub fn search_into(
     path: Path,
     reason: &mut [u32],
     out: &mut [&mut [f64]],
-) {
+    cancel: &Cancel,
+) -> Result<()> {
     let (nx, n) = (g.nx, g.len() as usize);
     assert!(reason.len() == n && out.len() == fields.len() && out.iter().all(|f| f.len() == n), "one value per node");
     let wants_local = fields.iter().any(|&k| k >= JOINT_FIELDS);
@@ -402,6 +407,9 @@ pub fn search_into(
         .map(|(j, r)| (j, r, field_rows.iter_mut().map(|it| it.next().expect("one chunk per row")).collect()))
         .collect();
     rows.into_par_iter().for_each(|(j, rrow, mut frow)| {
+        if cancel.is_cancelled() {
+            return;
+        }
         let row = Row::at(d, g.y(j), norm, wants_local);
         row_reasons(d, g, &row, rrow);
         let x = |i: usize| g.x(i);
@@ -444,6 +452,7 @@ pub fn search_into(
             }
         }
     });
+    cancel.check()
 }
 
 /// The global indices (eqs. 35–37) and the workspace figures of a grid, without per-node arrays.
@@ -546,13 +555,22 @@ const WAVE_BLOCKS: usize = 2048;
 /// constant amount of work on the row path, a straight-line count over the row's nodes on the
 /// node path; nothing allocated per node or per row.
 ///
-/// Rows are summed in fixed blocks of 64, blocks in waves of 256 run in parallel, and the
+/// Rows are summed in fixed blocks of 64, blocks in waves of 2048 run in parallel, and the
 /// blocks' partial sums are merged in row order after each wave: memory stays constant however
 /// many rows there are, and the result does not depend on the number of threads or on
 /// scheduling (the blocks, not the threads, fix the order of the additions).
-pub fn global_indices(d: &Design, g: &Grid, norm: Norm, path: Path) -> GlobalIndices {
+///
+/// Refuses a node-path grid beyond [`crate::grid::MAX_REDUCTION_NODES`] up front, and stops
+/// early with [`Error::Interrupted`] once `cancel` is set (read per block and per column chunk).
+pub fn global_indices(d: &Design, g: &Grid, norm: Norm, path: Path, cancel: &Cancel) -> Result<GlobalIndices> {
+    if path == Path::Nodes {
+        g.check_reduction_size()?;
+    }
     let block = |b: usize| {
         let mut p = Partial::EMPTY;
+        if cancel.is_cancelled() {
+            return p;
+        }
         let j0 = b * BLOCK_ROWS;
         let n = BLOCK_ROWS.min(g.ny - j0);
         let mut block = RowBlock { f: [[0.0; BLOCK_ROWS]; 14], reason: [0; BLOCK_ROWS], settled: [0; BLOCK_ROWS] };
@@ -588,6 +606,9 @@ pub fn global_indices(d: &Design, g: &Grid, norm: Norm, path: Path) -> GlobalInd
                 let mut counts = [0u32; CHUNK_COLS / GROUP];
                 let mut groups = [(usize::MAX, 0usize); BLOCK_ROWS];
                 for i0 in (0..g.nx).step_by(CHUNK_COLS) {
+                    if cancel.is_cancelled() {
+                        return Partial::EMPTY;
+                    }
                     let m = CHUNK_COLS.min(g.nx - i0);
                     column_offsets(d, g, i0, &mut a[..m], &mut bb[..m]);
                     let used = m.div_ceil(GROUP);
@@ -624,11 +645,12 @@ pub fn global_indices(d: &Design, g: &Grid, norm: Norm, path: Path) -> GlobalInd
     let mut wave = Vec::with_capacity(WAVE_BLOCKS);
     for first in (0..blocks).step_by(WAVE_BLOCKS) {
         (first..(first + WAVE_BLOCKS).min(blocks)).into_par_iter().map(block).collect_into_vec(&mut wave);
+        cancel.check()?;
         t = wave.iter().fold(t, |acc, p| acc.merge(p));
     }
     let c = t.count as f64;
     let mean = |k: usize| if t.count > 0 { t.sums[k] / c } else { f64::NAN };
-    GlobalIndices {
+    Ok(GlobalIndices {
         poses: t.count,
         area: c * g.step * g.step,
         gec: [mean(0), mean(1)],
@@ -641,7 +663,7 @@ pub fn global_indices(d: &Design, g: &Grid, norm: Norm, path: Path) -> GlobalInd
         leci_best_y: t.best_leci_y,
         y_range: t.y,
         x_range: t.x,
-    }
+    })
 }
 
 /// The continuous workspace: its Y bounds and area, from the row structure (no grid).
@@ -744,6 +766,7 @@ fn simpson_step(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cancel::NEVER;
 
     fn designs() -> Vec<Design> {
         // Coplanar limbs with L6 = 3 mm: the inner rods come within 2·L6·y/L2 of each other, so
@@ -755,7 +778,7 @@ mod tests {
     #[test]
     fn paper_global_indices() {
         // ERRATA: the grid of the global indices gives 1059 poses and these six numbers.
-        let gi = global_indices(&Design::paper(), &Grid::paper(), Norm::Spectral, Path::Rows);
+        let gi = global_indices(&Design::paper(), &Grid::paper(), Norm::Spectral, Path::Rows, &NEVER).unwrap();
         assert_eq!(gi.poses, 1059);
         let expect = [
             (gi.gec[0], 1.856539),
@@ -777,8 +800,8 @@ mod tests {
     fn row_path_equals_node_path() {
         for d in designs() {
             let g = Grid::new([0.0, d.l1], [0.0, d.l2.max(d.l4)], 0.7, [0.1, 0.0]).unwrap();
-            let a = search(&d, &g, &all_fields(), Norm::Spectral, Path::Rows).unwrap();
-            let b = search(&d, &g, &all_fields(), Norm::Spectral, Path::Nodes).unwrap();
+            let a = search(&d, &g, &all_fields(), Norm::Spectral, Path::Rows, &NEVER).unwrap();
+            let b = search(&d, &g, &all_fields(), Norm::Spectral, Path::Nodes, &NEVER).unwrap();
             if let Some(k) = (0..a.reason.len()).find(|&k| a.reason[k] != b.reason[k]) {
                 panic!(
                     "node {k} (x {}, y {}): rows {} vs nodes {} for {d:?}",
@@ -793,8 +816,8 @@ mod tests {
                     assert!((u.is_nan() && v.is_nan()) || (u - v).abs() <= 1e-9 * (1.0 + v.abs()), "{u} {v}");
                 }
             }
-            let ga = global_indices(&d, &g, Norm::Spectral, Path::Rows);
-            let gb = global_indices(&d, &g, Norm::Spectral, Path::Nodes);
+            let ga = global_indices(&d, &g, Norm::Spectral, Path::Rows, &NEVER).unwrap();
+            let gb = global_indices(&d, &g, Norm::Spectral, Path::Nodes, &NEVER).unwrap();
             assert_eq!(ga.poses, gb.poses);
             assert!(ga.poses > 0);
             assert!((ga.gec[0] - gb.gec[0]).abs() < 1e-9 && (ga.ger[1] - gb.ger[1]).abs() < 1e-9);
@@ -837,8 +860,8 @@ mod tests {
                 Grid::new([0.0, d.l1], [0.0, 100.0], 0.7, [0.1, 0.0]).unwrap(),
                 Grid::new([0.0, d.l1], [0.0, 100.0], 1.0, [0.0, 0.0]).unwrap(),
             ] {
-                let a = search(&d, &g, &[0, 4], Norm::Spectral, Path::Rows).unwrap();
-                let b = search(&d, &g, &[0, 4], Norm::Spectral, Path::Nodes).unwrap();
+                let a = search(&d, &g, &[0, 4], Norm::Spectral, Path::Rows, &NEVER).unwrap();
+                let b = search(&d, &g, &[0, 4], Norm::Spectral, Path::Nodes, &NEVER).unwrap();
                 assert_eq!(a.reason, b.reason, "{d:?}");
                 let per_pose = (0..g.len() as usize).map(|k| {
                     let (q, reach) = solve_ik(&d, g.x(k % g.nx), g.y(k / g.nx));
@@ -850,8 +873,8 @@ mod tests {
                 });
                 assert!(per_pose.zip(a.reason.iter()).all(|(p, r)| p == *r), "{d:?}");
                 let (ga, gb) = (
-                    global_indices(&d, &g, Norm::Spectral, Path::Rows),
-                    global_indices(&d, &g, Norm::Spectral, Path::Nodes),
+                    global_indices(&d, &g, Norm::Spectral, Path::Rows, &NEVER).unwrap(),
+                    global_indices(&d, &g, Norm::Spectral, Path::Nodes, &NEVER).unwrap(),
                 );
                 assert_eq!(ga.poses, a.reason.iter().filter(|r| **r == 0).count() as u64);
                 assert_eq!(ga.poses, gb.poses);
@@ -865,7 +888,7 @@ mod tests {
         let g = Grid::new([0.0, 220.0], [0.0, 90.0], 0.011, [0.0, 0.0]).unwrap();
         let run = |threads: usize, path: Path| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-            pool.install(|| global_indices(&d, &g, Norm::Spectral, path))
+            pool.install(|| global_indices(&d, &g, Norm::Spectral, path, &NEVER).unwrap())
         };
         for path in [Path::Rows, Path::Nodes] {
             let one = run(1, path);
@@ -880,7 +903,7 @@ mod tests {
         // ends, |A4B2| = 2·L6 for L6 > 0, and cross for L6 < 0 (A4 right of B2, A3 left of B1).
         let g = Grid::new([0.0, 300.0], [0.0, 100.0], 1.0, [0.0, 0.0]).unwrap();
         let count = |d: &Design| {
-            let m = search(d, &g, &[], Norm::Spectral, Path::Nodes).unwrap();
+            let m = search(d, &g, &[], Norm::Spectral, Path::Nodes, &NEVER).unwrap();
             let only = m.reason.iter().filter(|r| **r == Reason::INTERFERENCE.0).count();
             (m.reason.iter().filter(|r| **r == 0).count(), only)
         };

@@ -8,6 +8,7 @@ use super::analysis::{check, error_indices, error_jacobian, jacobians, perturbed
 use super::model::{Joint, JointKind, Limb, Mechanism};
 use super::solve::{fk_all, fk_newton, ik, State};
 use super::workspace::{global_indices, search};
+use crate::cancel::NEVER;
 use crate::constraints;
 use crate::design::Design;
 use crate::grid::Grid;
@@ -115,9 +116,9 @@ fn workspace_reasons_and_global_indices_equal_the_closed_forms() {
     for d in designs() {
         let m = Mechanism::from_design(&d);
         let g = Grid::new([0.0, d.l1], [0.0, d.l2.min(d.l4)], 2.0, [0.5, 0.0]).unwrap();
-        let oracle = workspace::search(&d, &g, &[], Norm::Spectral, Path::Nodes).unwrap();
+        let oracle = workspace::search(&d, &g, &[], Norm::Spectral, Path::Nodes, &NEVER).unwrap();
         for path in [Path::Nodes, Path::Rows] {
-            let map = search(&m, &g, Norm::Spectral, path);
+            let map = search(&m, &g, Norm::Spectral, path, &NEVER).unwrap();
             for (k, (a, b)) in map.reason.iter().zip(oracle.reason.iter()).enumerate() {
                 let (x, y) = (g.x(k % g.nx), g.y(k / g.nx));
                 assert!(a == b || near_a_limit(&d, x, y, 1e-9), "{path:?} ({x}, {y}): {a} vs {b}");
@@ -127,9 +128,9 @@ fn workspace_reasons_and_global_indices_equal_the_closed_forms() {
     // The paper's grid and sources: the published GEC/GEP/GER (ERRATA table) come out.
     let d = Design::paper();
     let m = Mechanism::from_design(&d);
-    let o = workspace::global_indices(&d, &Grid::paper(), Norm::Spectral, Path::Nodes);
+    let o = workspace::global_indices(&d, &Grid::paper(), Norm::Spectral, Path::Nodes, &NEVER).unwrap();
     for path in [Path::Nodes, Path::Rows] {
-        let gi = global_indices(&m, &Grid::paper(), Norm::Spectral, path, 0.0);
+        let gi = global_indices(&m, &Grid::paper(), Norm::Spectral, path, 0.0, &NEVER).unwrap();
         assert_eq!(gi.conditioned, gi.poses);
         assert_eq!(gi.poses, 1059);
         assert_eq!(gi.poses, o.poses);
@@ -328,7 +329,10 @@ fn error_jacobian_matches_finite_differences_of_the_fk() {
 fn rows_equal_nodes_on_a_rail_mechanism() {
     let m = &general()[2];
     let g = Grid::new([0.0, 195.0], [0.0, 100.0], 3.0, [0.5, 0.0]).unwrap();
-    let (a, b) = (search(m, &g, Norm::Spectral, Path::Rows), search(m, &g, Norm::Spectral, Path::Nodes));
+    let (a, b) = (
+        search(m, &g, Norm::Spectral, Path::Rows, &NEVER).unwrap(),
+        search(m, &g, Norm::Spectral, Path::Nodes, &NEVER).unwrap(),
+    );
     assert_eq!(a.reason, b.reason);
     assert!(a.reason.iter().filter(|&&r| r == 0).count() > 50);
     for (fa, fb) in a.fields.iter().zip(b.fields.iter()) {

@@ -12,6 +12,8 @@
 use super::analysis::{actuator_limits, actuators, check, error_indices, jacobians, shape};
 use super::model::Mechanism;
 use super::solve::{ik, State};
+use crate::cancel::Cancel;
+use crate::error::Result;
 use crate::grid::Grid;
 use crate::indices::Norm;
 use crate::reason::Reason;
@@ -101,8 +103,9 @@ pub struct MechanismMap {
 /// One row of every output of [`search`]: its index, its reason codes and its field values.
 type RowOut<'a> = (usize, &'a mut [u32], Vec<&'a mut [f64]>);
 
-/// Searches the grid: reasons and every field of [`FIELDS`] per node, rows in parallel.
-pub fn search(m: &Mechanism, g: &Grid, norm: Norm, path: Path) -> MechanismMap {
+/// Searches the grid: reasons and every field of [`FIELDS`] per node, rows in parallel. Stops
+/// early with [`crate::Error::Interrupted`] once `cancel` is set (read before each row).
+pub fn search(m: &Mechanism, g: &Grid, norm: Norm, path: Path, cancel: &Cancel) -> Result<MechanismMap> {
     let (nx, n) = (g.nx, g.len() as usize);
     let mut reason = vec![0u32; n];
     let mut fields: Vec<Vec<f64>> = FIELDS.iter().map(|_| vec![f64::NAN; n]).collect();
@@ -114,6 +117,9 @@ pub fn search(m: &Mechanism, g: &Grid, norm: Norm, path: Path) -> MechanismMap {
         .map(|(j, r)| (j, r, field_rows.iter_mut().map(|it| it.next().expect("one chunk per row")).collect()))
         .collect();
     rows.into_par_iter().for_each(|(j, rrow, mut frow)| {
+        if cancel.is_cancelled() {
+            return;
+        }
         row(m, g, j, norm, path, |i, node| {
             rrow[i] = node.reason.0;
             if node.reason.is_ok() {
@@ -125,7 +131,7 @@ pub fn search(m: &Mechanism, g: &Grid, norm: Norm, path: Path) -> MechanismMap {
             }
         });
     });
-    MechanismMap { reason, fields }
+    cancel.check().map(|_| MechanismMap { reason, fields })
 }
 
 /// The global indices of a mechanism over the workspace nodes of a grid.
@@ -197,12 +203,23 @@ impl Partial {
 /// The global indices as a streaming reduction (rows in parallel, combined in row order). The
 /// means are taken over the workspace nodes whose singularity margin is at least `min_margin`
 /// (0: every workspace node, as the paper's eqs. 35–37; a workspace that contains a
-/// singularity then has unbounded means, which is the truth about it).
-pub fn global_indices(m: &Mechanism, g: &Grid, norm: Norm, path: Path, min_margin: f64) -> MechanismGlobal {
+/// singularity then has unbounded means, which is the truth about it). Stops early with
+/// [`crate::Error::Interrupted`] once `cancel` is set.
+pub fn global_indices(
+    m: &Mechanism,
+    g: &Grid,
+    norm: Norm,
+    path: Path,
+    min_margin: f64,
+    cancel: &Cancel,
+) -> Result<MechanismGlobal> {
     let partials: Vec<Partial> = (0..g.ny)
         .into_par_iter()
         .map(|j| {
             let mut p = Partial::EMPTY;
+            if cancel.is_cancelled() {
+                return p;
+            }
             let y = g.y(j);
             row(m, g, j, norm, path, |i, n| {
                 if !n.reason.is_ok() {
@@ -228,10 +245,11 @@ pub fn global_indices(m: &Mechanism, g: &Grid, norm: Norm, path: Path, min_margi
             p
         })
         .collect();
+    cancel.check()?;
     let t = partials.iter().fold(Partial::EMPTY, |a, p| a.merge(p));
     let c = t.count as f64;
     let mean = |k: usize| if t.count > 0 { t.sums[k] / c } else { f64::NAN };
-    MechanismGlobal {
+    Ok(MechanismGlobal {
         poses: t.poses,
         area: t.poses as f64 * g.step * g.step,
         conditioned: t.count,
@@ -244,5 +262,5 @@ pub fn global_indices(m: &Mechanism, g: &Grid, norm: Norm, path: Path, min_margi
         min_margin: if t.poses > 0 { t.min_margin } else { f64::NAN },
         x_range: t.x,
         y_range: t.y,
-    }
+    })
 }

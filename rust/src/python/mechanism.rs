@@ -80,7 +80,7 @@ impl PyMechanism {
                 if let Some((k, _)) = terms.iter().find(|(k, w)| *k >= n || !w.is_finite()) {
                     return Err(Error::invalid(
                         format!("error_sources[{name:?}]"),
-                        k,
+                        *k,
                         format!("must combine the {n} uniform sources with finite weights"),
                     )
                     .into());
@@ -313,7 +313,7 @@ fn mechanism_workspace_map<'py>(
     let (m, g) = (&mech.inner, grid.inner);
     let (n, p) = (norm_arg(norm)?, path_arg(path)?);
     g.check_map_size()?;
-    let map = py.detach(|| search(m, &g, n, p));
+    let map = super::interruptible_result(py, |cancel| search(m, &g, n, p, cancel))?;
     let shape = [g.ny, g.nx];
     let out = PyDict::new(py);
     for (name, f) in FIELDS.iter().zip(map.fields) {
@@ -339,7 +339,7 @@ fn mechanism_global_indices<'py>(
     if !(finite("min_margin", min_margin)? >= 0.0 && min_margin <= 1.0) {
         return Err(Error::invalid("min_margin", min_margin, "must lie in [0, 1]").into());
     }
-    let gi = py.detach(|| global_indices(m, &g, n, p, min_margin));
+    let gi = super::interruptible_result(py, |cancel| global_indices(m, &g, n, p, min_margin, cancel))?;
     let out = PyDict::new(py);
     out.set_item("poses", gi.poses)?;
     out.set_item("area_mm2", gi.area)?;
