@@ -56,6 +56,7 @@ pub fn classify(l2: f64, l4: f64, theta1: f64, theta2: f64, tol: f64) -> Singula
     let y = if l2 > 0.0 { l2 * s1 } else { l4 * s2 };
     let scale = l2.max(l4).max(f64::MIN_POSITIVE);
     let lsum = (l2 + l4).max(f64::MIN_POSITIVE);
+    // Each factor normalised on its own: scale · lsum underflows to 0 when both rods vanish.
     let zero = |v: f64| v.abs() <= tol;
 
     let l2_zero = zero(l2 / scale);
@@ -103,7 +104,7 @@ pub fn classify(l2: f64, l4: f64, theta1: f64, theta2: f64, tol: f64) -> Singula
     } else {
         c1.abs().min(c2.abs()).min(s1.abs()).min(s2.abs()).min((eta1 - eta2).abs() / lsum)
     };
-    Singularity { kind, cases, det_jq: (c1 * c2).abs(), det_jx: (y * (eta1 - eta2)).abs() / (scale * lsum), margin }
+    Singularity { kind, cases, det_jq: (c1 * c2).abs(), det_jx: ((y / scale) * ((eta1 - eta2) / lsum)).abs(), margin }
 }
 
 #[cfg(test)]

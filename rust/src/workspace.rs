@@ -722,10 +722,13 @@ pub fn exact_workspace(d: &Design, y_max: Option<f64>) -> Option<ExactWorkspace>
     let width = |y: f64| row_interval(d, y).map_or(0.0, |(lo, hi)| hi - lo);
     let pieces = 256;
     let h = (y_hi - y_lo) / pieces as f64;
+    // The tolerance scales with the piece's largest possible area, h·L1 (1e-11 mm² for the
+    // prototype): an absolute one would recurse 2⁴⁰ times on a kilometre-sized design.
+    let tol = 1e-13 * h * d.l1;
     let area = (0..pieces)
         .map(|k| {
             let (a, b) = (y_lo + k as f64 * h, y_lo + (k + 1) as f64 * h);
-            adaptive_simpson(&width, a, b, 1e-12, 40)
+            adaptive_simpson(&width, a, b, tol, 40)
         })
         .sum();
     Some(ExactWorkspace { y_range: [y_lo, y_hi], area })
