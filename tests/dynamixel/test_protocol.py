@@ -6,6 +6,7 @@ import pytest
 
 from planar2t.dynamixel import protocol as p
 from planar2t.dynamixel.errors import CRCError, DynamixelError
+from planar2t.dynamixel.stream import StreamParser
 
 
 def u32(v: int) -> bytes:
@@ -110,7 +111,7 @@ def test_unstuffed_packet_as_sent_by_the_official_sdk_is_accepted() -> None:
     frame = head + p.crc16(head).to_bytes(2, "little")
     pkt = p.parse_packet(frame)
     assert pkt.params[2:] == u32(-131073)
-    assert p.StreamParser().feed(frame)[0].params == pkt.params
+    assert StreamParser().feed(frame)[0].params == pkt.params
 
 
 def test_fast_sync_read_status_running_crcs_match_the_emanual() -> None:

@@ -2,7 +2,8 @@
 
 Self-contained: imports nothing else of planar2t. Layers, bottom up:
 
-* :mod:`.protocol` pure bytes: CRC, stuffing, packet builders, status and stream parsers;
+* :mod:`.protocol` pure bytes: CRC, stuffing, packet builders, status parsers;
+  :mod:`.stream` finds frames in a received byte stream (:mod:`.crc_linear` its CRC algebra);
 * :mod:`.control_table` control tables as data (MX-64(2.0), X series; registry by model number);
 * :mod:`.bus` :class:`Bus`, transactions over a pyserial port; :mod:`.servo` :class:`Servo`;
 * :mod:`.virtual_servo`, :mod:`.faults`, :mod:`.emulator` the emulator (loaded on first use,
@@ -41,8 +42,9 @@ from .errors import (
     decode_hardware_error,
     error_name,
 )
-from .protocol import BROADCAST_ID, Instruction, Packet, Status, StreamParser, crc16
+from .protocol import BROADCAST_ID, Instruction, Packet, Status, crc16
 from .servo import Servo
+from .stream import StreamParser
 
 _LAZY = {
     "Emulator": "emulator", "InProcessPort": "emulator", "PtyServer": "emulator",

@@ -40,7 +40,8 @@ from .errors import (
     PortError,
     StatusError,
 )
-from .protocol import BROADCAST_ID, STATUS, Status, StreamParser
+from .protocol import BROADCAST_ID, STATUS, Status
+from .stream import StreamParser
 
 HARDWARE_ERROR_STATUS = 70  # address of Hardware Error Status on MX(2.0) and X series
 _STATUS_RETURN_LEVEL = 68

@@ -34,10 +34,10 @@ from .protocol import (
     STATUS,
     Instruction,
     Packet,
-    StreamParser,
     build_fast_status,
     build_status,
 )
+from .stream import StreamParser
 from .virtual_servo import INSTRUCTION_ERROR, VirtualServo
 
 
