@@ -93,12 +93,15 @@ class ExperimentResult:
 
     def to_csv(self, path: str | Path) -> None:
         """Writes the log (metadata header, then the rows) as :func:`run_trajectory` does."""
-        with open(path, "w", newline="", encoding="utf-8") as fh:
-            log = _LogWriter(fh, self.metadata)
+        log = _LogWriter(path, self.metadata)
+        try:
             for k in range(self.steps):
                 log.row([self.columns[n][k] for n in COLUMNS])
             if not self.completed:
                 log.trailer(self.error or "aborted")
+        finally:
+            with contextlib.suppress(LogError):
+                log.close()
 
     @classmethod
     def from_csv(cls, path: str | Path) -> ExperimentResult:
@@ -133,24 +136,53 @@ class ExperimentResult:
         return cls(cols, metadata, completed, error)
 
 
-class _LogWriter:
-    """CSV rows flushed one by one, after a ``# key: value`` header (values as JSON)."""
+class LogError(ValueError):
+    """The step log cannot be written (a bad ``log`` path, a full disk): names the file."""
 
-    def __init__(self, fh: IO[str], metadata: dict[str, Any]) -> None:
-        self.fh = fh
-        for k, v in metadata.items():
-            fh.write(f"# {k}: {json.dumps(v)}\n")
-        self.w = csv.writer(fh)
-        self.w.writerow(COLUMNS)
-        fh.flush()
+    def __init__(self, path: str | Path, exc: OSError) -> None:
+        super().__init__(f"cannot write the log {path}: {exc.strerror or exc}")
+        self.path = path
+
+
+class _LogWriter:
+    """CSV rows flushed one by one, after a ``# key: value`` header (values as JSON).
+
+    Opens ``path`` for writing; every failure to write it is a :class:`LogError`.
+    """
+
+    def __init__(self, path: str | Path, metadata: dict[str, Any]) -> None:
+        self.path = path
+        try:
+            self.fh: IO[str] = open(path, "w", newline="", encoding="utf-8")
+        except OSError as e:
+            raise LogError(path, e) from None
+        self.w = csv.writer(self.fh)
+
+        def header() -> None:
+            for k, v in metadata.items():
+                self.fh.write(f"# {k}: {json.dumps(v)}\n")
+            self.w.writerow(COLUMNS)
+
+        self._write(header)
+
+    def _write(self, write: Callable[[], object]) -> None:
+        try:
+            write()
+            self.fh.flush()
+        except OSError as e:
+            raise LogError(self.path, e) from None
 
     def row(self, values: list[float]) -> None:
-        self.w.writerow([repr(float(v)) for v in values])
-        self.fh.flush()
+        self._write(lambda: self.w.writerow([repr(float(v)) for v in values]))
 
     def trailer(self, error: str) -> None:
-        self.fh.write(f"# aborted: {error}\n")
-        self.fh.flush()
+        self._write(lambda: self.fh.write(f"# aborted: {error}\n"))
+
+    def close(self) -> None:
+        try:
+            self.fh.close()
+        except OSError as e:
+            raise LogError(self.path, e) from None
 
 
 def _metadata(robot: Robot, trajectory: Trajectory, controller: Controller, port: str | None
@@ -238,8 +270,7 @@ def run_trajectory(robot: Robot, trajectory: Trajectory | None = None,
                      name=repr(trajectory.name))
     meta = _metadata(robot, trajectory, ctrl, port)
     rows: list[list[float]] = []
-    fh = open(log, "w", newline="", encoding="utf-8") if log is not None else None
-    writer = _LogWriter(fh, meta) if fh is not None else None
+    writer = _LogWriter(log, meta) if log is not None else None
     dt, n = trajectory.dt, trajectory.steps
     try:
         with robot.motion(dt):
@@ -271,16 +302,17 @@ def run_trajectory(robot: Robot, trajectory: Trajectory | None = None,
         with contextlib.suppress(AttributeError):
             exc.stop_report = report  # type: ignore[attr-defined]
         if writer is not None:
-            writer.trailer(f"{type(exc).__name__}: {exc}")
-        if fh is not None:
-            fh.close()
+            with contextlib.suppress(LogError):  # the rows written so far stay; so does exc
+                writer.trailer(f"{type(exc).__name__}: {exc}")
+            with contextlib.suppress(LogError):
+                writer.close()
         try:
             exc.experiment_result = _result(rows, meta, False, f"{type(exc).__name__}: {exc}")  # type: ignore[attr-defined]
         except AttributeError:
             pass
         raise
-    if fh is not None:
-        fh.close()
+    if writer is not None:
+        writer.close()
     return _result(rows, meta, True, None)
 
 

@@ -8,11 +8,20 @@ emulator`` prints) the home made by ``planar2t home`` lasts for the commands aft
 servos stay powered (:mod:`planar2t.home_store`; ``--state FILE`` picks the file), so ``home``,
 ``move`` and ``run`` are separate commands, as on hardware.
 
-Exit status: 0 success, 2 bad input, 4 refused by a safety check (nothing moved), 5 hardware or
-communication fault, 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP (128 + the signal's number).
-On every way out the servos are stopped and torque turned off, and the last line says what was
-read back: "torque off (read back)", or, when the bus is gone, that the torque state is unknown
-and the servos' Bus Watchdog stops them within its period.
+Every option, the path file of ``run`` and the places ``--log``, ``--plot``, ``--animate`` and
+``--state`` will write to are checked before the port is opened: bad input known in advance
+sends nothing.
+
+Exit status: 0 success; 2 bad input (an option's value, a file that cannot be read or written:
+nothing is sent if it is known before the motion; after a run, a figure that cannot be written
+leaves the table printed and the log written); 3 unreachable; 4 refused by a safety check
+(nothing moved); 5 hardware or communication fault (a port that cannot be opened, a device that
+vanished, a servo that does not answer); 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP (128 +
+the signal's number); 141 when stdout is closed (``| head -1``): quiet, stdout pointed at
+``/dev/null``. Every failure is one line on stderr starting with ``planar2t: ``. On every way out
+the servos are stopped and torque turned off, and the line says what was read back: "torque off
+(read back)", or, when the bus is gone, that the torque state is unknown and the servos' Bus
+Watchdog stops them within its period.
 """
 
 from __future__ import annotations
@@ -20,6 +29,8 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
+import os
 import signal
 import sys
 import threading
@@ -29,8 +40,10 @@ from typing import Any
 
 from ._core import Design
 from .design import load_design
-from .dynamixel import Bus, DynamixelError
-from .home_store import HomeStore
+from .dynamixel import BAUD_RATES, Bus, DynamixelError
+from .dynamixel.protocol import MAX_ID
+from .errors import UnreachableError
+from .home_store import HomeStore, default_path
 from .kinematics import ik
 from .robot import Robot, RobotError, SafetyError, StopReport, Transmission, emulator_session
 
@@ -48,6 +61,30 @@ class Interrupted(KeyboardInterrupt):
     def __init__(self, signum: int) -> None:
         super().__init__(signal.Signals(signum).name)
         self.signum = signum
+
+
+class StdoutClosed(Exception):  # noqa: N818 (a condition, not a failure)
+    """The reader of stdout has gone (``| head -1``, ``| true``): the command goes quiet."""
+
+
+def _print(text: str) -> None:
+    """One line of the command's output; flushed, so that a closed stdout shows up here."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        raise StdoutClosed from None
+
+
+def _silence_stdout() -> None:
+    # The interpreter flushes stdout once more on exit: let that go to /dev/null, not to the
+    # closed pipe (which would print "Exception ignored ... BrokenPipeError").
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, sys.stdout.fileno())
+    except (AttributeError, ValueError, OSError):
+        pass  # stdout is not a file (captured): there is no final flush to a pipe
+    finally:
+        os.close(devnull)
 
 
 class _Session:
@@ -131,11 +168,11 @@ def _home(robot: Robot, args: argparse.Namespace) -> None:
 
 def _emit(args: argparse.Namespace, data: dict[str, Any]) -> None:
     if args.json:
-        print(json.dumps(data, indent=2))
+        _print(json.dumps(data, indent=2))
     else:
         width = max(len(k) for k in data)
         for k, v in data.items():
-            print(f"{k:<{width}}  {v:.6f}" if isinstance(v, float) else f"{k:<{width}}  {v}")
+            _print(f"{k:<{width}}  {v:.6f}" if isinstance(v, float) else f"{k:<{width}}  {v}")
 
 
 def cmd_home(args: argparse.Namespace, session: _Session) -> int:
@@ -157,32 +194,56 @@ def cmd_move(args: argparse.Namespace, session: _Session) -> int:
     return 0
 
 
-def cmd_run(args: argparse.Namespace, session: _Session) -> int:
+def _trajectory(path: str) -> Any:
+    """The path of ``run``: the paper's circle, or a CSV file read and checked now."""
     from .control import Trajectory, paper_circle
+
+    if path == "circle":
+        return paper_circle()
+    try:
+        return Trajectory.from_csv(path)
+    except OSError as e:
+        raise ValueError(f"cannot read the path file {path}: {e.strerror or e}") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"cannot read the path file {path}: not UTF-8 text (a CSV of t, x, y "
+                         "was expected)") from None
+
+
+def _written(option: str, path: Path, write: Any) -> None:
+    """``write()`` a result file, a failure being bad input that names the file."""
+    try:
+        write()
+    except OSError as e:
+        raise ValueError(f"cannot write {option} {path}: {e.strerror or e}") from None
+
+
+def cmd_run(args: argparse.Namespace, session: _Session) -> int:
     from .experiment import rmse_table, run_trajectory
 
-    trajectory = paper_circle() if args.path == "circle" else Trajectory.from_csv(args.path)
+    trajectory = _trajectory(args.path)
     with open_robot(args, session) as robot:
         _home(robot, args)
         result = run_trajectory(robot, trajectory, args.controller, log=args.log, port=args.port)
+    # The table first: a figure that cannot be written below must not lose the run.
     table = result.rmse()
+    if args.json:
+        _print(json.dumps(table, indent=2))
+    else:
+        _print(rmse_table({args.controller: result}, paper=args.path == "circle"))
+        _print(f"steps: {table['steps']}" + (f", log: {args.log}" if args.log else ""))
     if args.plot:
         from ._mpl import FIGURE_FORMATS
         from .plotting_experiment import save_experiment_figure, write_experiment_figures
 
         if args.plot.suffix.lower().lstrip(".") in FIGURE_FORMATS:
-            save_experiment_figure(result, args.plot)
+            _written("--plot", args.plot, lambda: save_experiment_figure(result, args.plot))
         else:
-            write_experiment_figures({args.controller: result}, args.plot)
+            _written("--plot", args.plot,
+                     lambda: write_experiment_figures({args.controller: result}, args.plot))
     if args.animate:
         from .animation import animate
 
-        animate(_design(args), result, args.animate)
-    if args.json:
-        print(json.dumps(table, indent=2))
-    else:
-        print(rmse_table({args.controller: result}, paper=args.path == "circle"))
-        print(f"steps: {table['steps']}" + (f", log: {args.log}" if args.log else ""))
+        _written("--animate", args.animate, lambda: animate(_design(args), result, args.animate))
     return 0
 
 
@@ -194,17 +255,36 @@ def _stop_line(exc: BaseException | None, session: _Session) -> str:
     return report.message() if report is not None else "no motion was commanded"
 
 
+def _one_line(text: object) -> str:
+    """A message on one line (a list of likely causes joined with "; ")."""
+    head, *rest = [line.strip().removeprefix("- ") for line in str(text).splitlines()] or [""]
+    return " ".join([head, "; ".join(r for r in rest if r)]).strip()
+
+
 def _guard(handler: Any) -> Any:
     def run(args: argparse.Namespace) -> int:
         session = _Session()
         try:
+            _check_options(args)
             with session.catching_signals():
                 rc = int(handler(args, session))
+        except StdoutClosed:
+            # The stop ran on the way out, as on any exit; it is not a fault, and not worth a word.
+            _silence_stdout()
+            return 141
         except SafetyError as e:
-            print(f"planar2t: refused: {e}; {_stop_line(e, session)}", file=sys.stderr)
+            print(f"planar2t: refused: {_one_line(e)}; {_stop_line(e, session)}", file=sys.stderr)
             return 4
+        except UnreachableError as e:
+            print(f"planar2t: unreachable: {_one_line(e)}{_stop_tail(e, session)}",
+                  file=sys.stderr)
+            return 3
+        except (ValueError, TypeError) as e:
+            print(f"planar2t: error: {_one_line(e)}{_stop_tail(e, session)}", file=sys.stderr)
+            return 2
         except (RobotError, DynamixelError, OSError) as e:
-            print(f"planar2t: hardware: {e}; {_stop_line(e, session)}", file=sys.stderr)
+            print(f"planar2t: hardware: {_one_line(e)}; {_stop_line(e, session)}",
+                  file=sys.stderr)
             return 5
         except KeyboardInterrupt as e:
             signum = e.signum if isinstance(e, Interrupted) else signal.SIGINT
@@ -218,6 +298,81 @@ def _guard(handler: Any) -> Any:
             return 128 + int(signum)
         return rc
     return run
+
+
+def _stop_tail(exc: BaseException, session: _Session) -> str:
+    """``_stop_line`` after "; " if a stop ran (bad input found before the port: nothing)."""
+    ran = session.robot is not None or getattr(exc, "stop_report", None) is not None
+    return f"; {_stop_line(exc, session)}" if ran else ""
+
+
+# -- the options, checked before the port is opened -------------------------------------------
+
+def _finite(name: str, values: Any, what: str, *, positive: bool = False) -> None:
+    """``values`` (one number or several) are finite (and > 0 with ``positive``)."""
+    several = isinstance(values, (list, tuple))
+    numbers = list(values) if several else [values]
+    if all(math.isfinite(v) and (v > 0 or not positive) for v in numbers):
+        return
+    got = " ".join(f"{v:g}" for v in numbers)
+    need = ("finite numbers" if several else "a finite number") + (" > 0" if positive else "")
+    raise ValueError(f"{name} must be {need} ({what}), got {got}")
+
+
+def _writable(option: str, path: Path | None, *, makes_dirs: bool, directory: bool = False
+              ) -> None:
+    """``path`` can be written: a file (not a directory) whose directory exists or, with
+    ``makes_dirs``, can be made (the nearest existing ancestor is a writable directory); with
+    ``directory``, a directory to write into."""
+    if path is None:
+        return
+    if path.is_dir() != directory and path.exists():
+        raise ValueError(f"cannot write {option} {path}: it is "
+                         f"{'not ' if directory else ''}a directory")
+    parent = path if directory else path.parent
+    if not makes_dirs and not parent.exists():
+        raise ValueError(f"cannot write {option} {path}: no directory {parent}")
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ValueError(f"cannot write {option} {path}: {parent} is not a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"cannot write {option} {path}: {parent} is not writable")
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """Bad values of the hardware commands' options, refused by name before anything is sent."""
+    if args.command == "move":
+        _finite("X", args.x, "mm")
+        _finite("Y", args.y, "mm")
+        _finite("--speed", args.speed, "mm/s", positive=True)
+    if args.port is not None and not args.port:
+        raise ValueError("--port must name a serial port, got ''")
+    if args.port:
+        if args.baud <= 0:
+            raise ValueError(f"--baud must be a positive integer (bit/s), got {args.baud}")
+    elif args.baud not in BAUD_RATES.values():
+        raise ValueError(f"--baud must be one of {', '.join(map(str, BAUD_RATES.values()))} "
+                         f"(the emulated servos' rates), got {args.baud}")
+    if len(set(args.ids)) != 2 or not all(0 <= i <= MAX_ID for i in args.ids):
+        raise ValueError(f"--ids must be two different servo IDs in 0..{MAX_ID}, got "
+                         f"{' '.join(map(str, args.ids))}")
+    _finite("--time-scale", args.time_scale, "a factor", positive=True)
+    _finite("--watchdog-slack", args.watchdog_slack, "a factor", positive=True)
+    if args.at is not None:
+        _finite("--at", args.at, "mm")
+    if args.emulator_home is not None:
+        _finite("--emulator-home", args.emulator_home, "mm")
+    if args.port:
+        _writable("--state", args.state or default_path(), makes_dirs=True)
+    if args.command == "run":
+        from ._mpl import FIGURE_FORMATS
+
+        _writable("--log", args.log, makes_dirs=False)
+        _writable("--plot", args.plot, makes_dirs=True,
+                  directory=args.plot is not None
+                  and args.plot.suffix.lower().lstrip(".") not in FIGURE_FORMATS)
+        _writable("--animate", args.animate, makes_dirs=True)
 
 
 def _options(p: argparse.ArgumentParser) -> None:
@@ -246,7 +401,6 @@ def _options(p: argparse.ArgumentParser) -> None:
 
 def cmd_emulator(args: argparse.Namespace) -> int:
     """Serve the emulated robot on a pty until SIGINT/SIGTERM/SIGHUP; SIGUSR1 power-cycles it."""
-    import os
     import time
 
     from .dynamixel import known_models, table_for
@@ -273,7 +427,7 @@ def cmd_emulator(args: argparse.Namespace) -> int:
         old[signal.SIGUSR1] = signal.signal(signal.SIGUSR1, lambda n, f: power_cycles.append(n))
     try:
         with emu.serve_pty() as server:
-            print(server.path, flush=True)
+            _print(server.path)
             print(f"planar2t emulator: two {table.model_name} IDs {args.ids} at {args.baud} "
                   f"bit/s on {server.path} (pid {os.getpid()}); SIGUSR1 power-cycles them, "
                   "Ctrl-C stops", file=sys.stderr, flush=True)
@@ -284,6 +438,9 @@ def cmd_emulator(args: argparse.Namespace) -> int:
                     with emu.lock:
                         for servo in emu.servos:
                             servo.reboot()  # RAM reset, turn count lost: as a power cycle
+    except StdoutClosed:  # nobody can read the path: no client will come
+        _silence_stdout()
+        return 141
     finally:
         for sig, handler in old.items():
             signal.signal(sig, handler)

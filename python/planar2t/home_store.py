@@ -73,17 +73,24 @@ class HomeStore:
             del data[key]
         else:
             data[key] = entry
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".homes.", suffix=".tmp")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".homes.", suffix=".tmp")
+        except OSError as e:
+            raise ValueError(f"cannot write the home state file {self.path}: "
+                             f"{e.strerror or e}") from None
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as fh:
                 json.dump(data, fh, indent=1)
                 fh.flush()
                 os.fsync(fh.fileno())
             os.replace(tmp, self.path)
-        except BaseException:
+        except BaseException as exc:
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
+            if isinstance(exc, OSError):
+                raise ValueError(f"cannot write the home state file {self.path}: "
+                                 f"{exc.strerror or exc}") from None
             raise
 
 

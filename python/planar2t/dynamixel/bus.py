@@ -118,12 +118,14 @@ def _open(url: str, baud: int, exclusive: bool) -> Any:
         port.open()
         return port
     except serial.SerialException as exc:
+        # pyserial repeats the path and the errno in its text; the errno says it all.
+        reason = os.strerror(exc.errno) if isinstance(exc.errno, int) else str(exc)
         hint = ""
-        if "ermission" in str(exc):
+        if "ermission" in reason:
             hint = " (add your user to the 'dialout' group, then log in again)"
-        elif "Resource temporarily unavailable" in str(exc) or "lock" in str(exc).lower():
+        elif "Resource temporarily unavailable" in reason or "lock" in reason.lower():
             hint = " (another process has it open)"
-        raise PortError(f"cannot open {url!r}: {exc}{hint}") from exc
+        raise PortError(f"cannot open serial port {url}: {reason}{hint}") from exc
 
 
 def _ftdi_latency_s(name: str) -> float | None:
