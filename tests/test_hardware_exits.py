@@ -10,7 +10,9 @@ really be a closed pipe. Nothing here asserts how long anything took.
 
 from __future__ import annotations
 
+import contextlib
 import errno
+import io
 import json
 import math
 import os
@@ -20,10 +22,12 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import planar2t as p2t
 from planar2t.cli import main
-from planar2t.dynamixel import Emulator, Fault
+from planar2t.dynamixel import BAUD_RATES, Emulator, Fault
 from planar2t.experiment import ExperimentResult
 from planar2t.robot import emulated_robot, watchdog_period_s
 
@@ -128,16 +132,85 @@ EMULATOR_INPUT = [
     (("home", "--emulator-home", "inf", "100"),
      "--emulator-home must be finite numbers (mm), got inf 100"),
     (("move", "110", "90", "--port", ""), "--port must name a serial port, got ''"),
+    (("emulator", "--latency-ms", "-1"), "--latency-ms must be a finite number >= 0 (ms), got -1"),
+    (("emulator", "--latency-ms", "nan", "--wire-timing"),
+     "--latency-ms must be a finite number >= 0 (ms), got nan"),
+    (("emulator", "--ids", "1", "1"), "--ids must be two different servo IDs in 0..252, got 1 1"),
+    (("emulator", "--at", "nan", "100"), "--at must be finite numbers (mm), got nan 100"),
+    (("emulator", "--baud", "0"),
+     "--baud must be one of 9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000 "
+     "(the emulated servos' rates), got 0"),
 ]
 
 
 @pytest.mark.parametrize(("argv", "message"), EMULATOR_INPUT,
                          ids=[" ".join(a) for a, _ in EMULATOR_INPUT])
-def test_bad_options_of_the_emulated_robot_are_refused_by_name(capsys, argv, message) -> None:
-    rc = main(list(argv))
-    err = capsys.readouterr().err
-    assert rc == 2, err
-    assert one_line(err) == f"planar2t: error: {message}"
+def test_bad_options_of_the_emulated_robot_are_refused_by_name(argv, message) -> None:
+    # In a child: accepted by mistake, `emulator` would serve until killed.
+    done = subprocess.run([sys.executable, "-m", "planar2t.cli", *argv], capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 2, done.stderr
+    assert one_line(done.stderr) == f"planar2t: error: {message}"
+
+
+# Numbers the options of `move` must refuse, and numbers they take (each option alone bad).
+BAD_NUMBERS = st.sampled_from([math.nan, math.inf, -math.inf]) | st.floats(allow_nan=False)
+BAUDS = st.sampled_from(sorted(BAUD_RATES.values())) | st.integers(-10**7, 10**7)
+IDS = st.sampled_from([1, 2, 3]) | st.integers(-5, 300)
+def arg(v: float) -> str:
+    """``v`` as argparse takes it after a space: it reads "-inf" or "-1e-05" as an option name,
+    so negative numbers are written out ("-0.000010") and −inf stands in as inf (as bad)."""
+    if v == -math.inf:
+        return "inf"
+    return f"{v:f}" if v < 0 else repr(v)
+
+
+def positive(v: float) -> bool:
+    return math.isfinite(v) and v > 0
+
+
+OPTIONS = {  # option → (the arguments of `move` with the value in, whether it is fine)
+    "X": (lambda v: [arg(v), "90"], math.isfinite),
+    "Y": (lambda v: ["110", arg(v)], math.isfinite),
+    "--speed": (lambda v: ["110", "90", "--speed", arg(v)], positive),
+    "--time-scale": (lambda v: ["110", "90", "--time-scale", arg(v)], positive),
+    "--watchdog-slack": (lambda v: ["110", "90", "--watchdog-slack", arg(v)], positive),
+    "--at": (lambda v: ["110", "90", "--home", "declared", "--at", "66", arg(v)],
+             math.isfinite),
+    "--emulator-home": (lambda v: ["110", "90", "--emulator-home", arg(v), "150"],
+                        math.isfinite),
+}
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.sampled_from(sorted(OPTIONS)), BAD_NUMBERS, BAUDS, IDS, IDS)
+def test_any_bad_number_is_refused_by_name_before_the_robot_is_built(option, value, baud, id_a,
+                                                                     id_b) -> None:
+    # One option at a time takes an arbitrary float (or the baud rate and IDs arbitrary ints);
+    # every value it must refuse gets exit 2 and one line naming it, and no robot is built.
+    import planar2t.hardware_cli as hw
+
+    argv_of, fine = OPTIONS[option]
+    argv = ["move", *argv_of(value)]
+    expect = None if fine(value) else option
+    if expect is None and baud not in BAUD_RATES.values():
+        argv, expect = [*argv, "--baud", str(baud)], "--baud"
+    elif expect is None and (id_a == id_b or not (0 <= id_a <= 252 and 0 <= id_b <= 252)):
+        argv, expect = [*argv, "--ids", str(id_a), str(id_b)], "--ids"
+    if expect is None:
+        return  # a good command: running it is the job of the other tests
+    built: list[object] = []
+
+    def no_robot(*args: object, **kwargs: object) -> object:
+        built.append(args)
+        raise AssertionError("the robot was built")
+
+    err = io.StringIO()
+    with pytest.MonkeyPatch.context() as mp, contextlib.redirect_stderr(err):
+        mp.setattr(hw, "emulator_session", no_robot)
+        rc = main(argv)
+    assert (rc, built) == (2, []), err.getvalue()
+    assert one_line(err.getvalue()).startswith(f"planar2t: error: {expect} must be ")
 
 
 # -- a closed stdout: quiet, and the servos stop as on any exit ------------------------------

@@ -308,15 +308,30 @@ def _stop_tail(exc: BaseException, session: _Session) -> str:
 
 # -- the options, checked before the port is opened -------------------------------------------
 
-def _finite(name: str, values: Any, what: str, *, positive: bool = False) -> None:
-    """``values`` (one number or several) are finite (and > 0 with ``positive``)."""
+def _finite(name: str, values: Any, what: str, *, above: float | None = None,
+            least: float | None = None) -> None:
+    """``values`` (one number or several) are finite, and > ``above`` or >= ``least``."""
     several = isinstance(values, (list, tuple))
     numbers = list(values) if several else [values]
-    if all(math.isfinite(v) and (v > 0 or not positive) for v in numbers):
+    if all(math.isfinite(v) and (above is None or v > above) and (least is None or v >= least)
+           for v in numbers):
         return
     got = " ".join(f"{v:g}" for v in numbers)
-    need = ("finite numbers" if several else "a finite number") + (" > 0" if positive else "")
+    need = "finite numbers" if several else "a finite number"
+    need += f" > {above:g}" if above is not None else f" >= {least:g}" if least is not None else ""
     raise ValueError(f"{name} must be {need} ({what}), got {got}")
+
+
+def _check_ids(ids: list[int]) -> None:
+    if len(set(ids)) != 2 or not all(0 <= i <= MAX_ID for i in ids):
+        raise ValueError(f"--ids must be two different servo IDs in 0..{MAX_ID}, got "
+                         f"{' '.join(map(str, ids))}")
+
+
+def _check_baud(baud: int) -> None:
+    if baud not in BAUD_RATES.values():
+        raise ValueError(f"--baud must be one of {', '.join(map(str, BAUD_RATES.values()))} "
+                         f"(the emulated servos' rates), got {baud}")
 
 
 def _writable(option: str, path: Path | None, *, makes_dirs: bool, directory: bool = False
@@ -345,20 +360,17 @@ def _check_options(args: argparse.Namespace) -> None:
     if args.command == "move":
         _finite("X", args.x, "mm")
         _finite("Y", args.y, "mm")
-        _finite("--speed", args.speed, "mm/s", positive=True)
+        _finite("--speed", args.speed, "mm/s", above=0)
     if args.port is not None and not args.port:
         raise ValueError("--port must name a serial port, got ''")
     if args.port:
         if args.baud <= 0:
             raise ValueError(f"--baud must be a positive integer (bit/s), got {args.baud}")
-    elif args.baud not in BAUD_RATES.values():
-        raise ValueError(f"--baud must be one of {', '.join(map(str, BAUD_RATES.values()))} "
-                         f"(the emulated servos' rates), got {args.baud}")
-    if len(set(args.ids)) != 2 or not all(0 <= i <= MAX_ID for i in args.ids):
-        raise ValueError(f"--ids must be two different servo IDs in 0..{MAX_ID}, got "
-                         f"{' '.join(map(str, args.ids))}")
-    _finite("--time-scale", args.time_scale, "a factor", positive=True)
-    _finite("--watchdog-slack", args.watchdog_slack, "a factor", positive=True)
+    else:
+        _check_baud(args.baud)
+    _check_ids(args.ids)
+    _finite("--time-scale", args.time_scale, "a factor", above=0)
+    _finite("--watchdog-slack", args.watchdog_slack, "a factor", above=0)
     if args.at is not None:
         _finite("--at", args.at, "mm")
     if args.emulator_home is not None:
@@ -404,11 +416,13 @@ def cmd_emulator(args: argparse.Namespace) -> int:
     import time
 
     from .dynamixel import known_models, table_for
-    from .dynamixel.virtual_servo import BAUD_RATES
     from .robot import emulated_robot
 
-    if args.baud not in BAUD_RATES.values():
-        raise ValueError(f"--baud must be one of {sorted(BAUD_RATES.values())}, got {args.baud}")
+    _check_baud(args.baud)
+    _check_ids(args.ids)
+    if args.at is not None:
+        _finite("--at", args.at, "mm")
+    _finite("--latency-ms", args.latency_ms, "ms", least=0)
     by_name = {name.lower(): number for number, name in known_models().items()}
     if args.model.lower() not in by_name:
         raise ValueError(f"--model must be one of {', '.join(known_models().values())}, "
