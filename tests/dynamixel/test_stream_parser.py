@@ -139,11 +139,19 @@ def test_fast_status_parser_raises_only_our_exceptions(body: bytes, lengths: dic
 
 
 class ScriptedPort:
-    """A pyserial-like port that answers every write with the same scripted bytes."""
+    """A pyserial-like port that answers every write with the same scripted bytes.
+
+    Time is virtual (``now``): a read that finds nothing waits out its whole timeout, so the
+    bus's deadline ends the wait however slow the machine running the test is.
+    """
 
     def __init__(self, reply: bytes) -> None:
         self.reply, self.pending, self.timeout, self.baudrate = reply, b"", 0.0, 1_000_000
         self.name = "scripted"
+        self.now = 0.0
+
+    def monotonic(self) -> float:
+        return self.now
 
     def write(self, data: bytes) -> int:
         self.pending = self.reply
@@ -151,7 +159,9 @@ class ScriptedPort:
 
     def read(self, size: int = 1) -> bytes:
         out, self.pending = self.pending, b""
-        return out  # nothing more will come: the bus's deadline ends the wait
+        if not out:
+            self.now += self.timeout
+        return out
 
     @property
     def in_waiting(self) -> int:
@@ -167,13 +177,16 @@ class ScriptedPort:
 @given(st.binary(max_size=120) | noisy, st.booleans())
 def test_bus_returns_only_data_of_a_valid_status_frame(junk: bytes, with_reply: bool) -> None:
     from planar2t.dynamixel import Bus, DynamixelError
+    from planar2t.dynamixel import bus as bus_module
 
     reply = p.build_status(1, 0, b"\x2a\x00\x00\x00")
     stream = junk + reply if with_reply else junk
-    bus = Bus(ScriptedPort(stream), 1_000_000, retries=0, latency_s=0.0, return_delay_s=0.0,
-              margin_s=0.0)
+    port = ScriptedPort(stream)
+    bus = Bus(port, 1_000_000, retries=0, latency_s=0.0, return_delay_s=0.0, margin_s=0.0)
     try:
-        value = bus.read(1, 132, 4)
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(bus_module, "time", port)  # the bus's clock is the port's
+            value = bus.read(1, 132, 4)
     except DynamixelError:
         assert not with_reply  # garbage, false headers included, never hides the reply
         return
