@@ -38,7 +38,7 @@ def emit(args: argparse.Namespace, data: dict[str, Any], table: Sequence[tuple[s
 
 
 def _design(args: argparse.Namespace) -> Design:
-    return load_design(args.design) if getattr(args, "design", None) else Design.paper()
+    return load_design(args.design) if getattr(args, "design", None) is not None else Design.paper()
 
 
 def _deg(rad: float) -> str:
@@ -116,8 +116,8 @@ def cmd_singularity(args: argparse.Namespace) -> int:
 
 
 def cmd_design(args: argparse.Namespace) -> int:
-    path = args.file or getattr(args, "design", None)
-    d, settings, name = load_design_settings(path) if path else (Design.paper(), {}, None)
+    path = args.file if args.file is not None else getattr(args, "design", None)
+    d, settings, name = load_design_settings(path) if path is not None else (Design.paper(), {}, None)
     if args.action == "show":
         if args.json:
             print(dumps({"set": settings, "design": d.to_dict()}))

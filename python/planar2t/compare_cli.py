@@ -317,7 +317,7 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 def cmd_compare(args: argparse.Namespace) -> int:
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        design = load_design(args.design) if args.design else None
+        design = load_design(args.design) if args.design is not None else None
         mechanisms = [load_mechanism(f) for f in args.mechanism or []]
         _, s = run_compare(
             args.out,

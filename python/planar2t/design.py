@@ -8,20 +8,16 @@ the ones derived from them (L4 = L2, the strokes, ...) follow as comments, angle
 
 from __future__ import annotations
 
+import difflib
 import math
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from ._core import Design
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised on Python < 3.11 only
-    import tomli as tomllib
-
 import tomli_w
+
+from ._core import Design
+from ._files import read_toml, shown
 
 #: The keys a design file may hold, with their kinds.
 KEYS: dict[str, str] = {
@@ -65,14 +61,48 @@ _DROP_ORDER = ("x_A5_range", "x_B5_range", "theta1_range", "theta2_range", "limb
                "rod_diameter", "L6", "L5", "L4", "L3", "L2", "L1")
 
 
+#: limb_planes are stored as 32-bit signed integers by the core.
+_PLANE_RANGE = (-(2**31), 2**31 - 1)
+
+
+def _unknown_key(source: str, key: str) -> ValueError:
+    known = [*KEYS, *DEG_KEYS, "name", "description"]
+    close = difflib.get_close_matches(key, known, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    return ValueError(f"{source}: unknown key {shown(key)}{hint} (the keys are {', '.join(known)})")
+
+
+def _real(source: str, key: str, v: Any, unit: str) -> float:
+    """A finite float from a number of the file (booleans are not numbers here)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"{source}: {key} = {shown(v)}: must be a number ({unit})")
+    try:
+        x = float(v)
+    except OverflowError:
+        x = math.inf
+    if not math.isfinite(x):
+        raise ValueError(f"{source}: {key} = {shown(v)}: must be a finite number ({unit})")
+    return x
+
+
+def _pair(source: str, key: str, v: Any, what: str) -> tuple[Any, Any]:
+    if not isinstance(v, (list, tuple)) or len(v) != 2:
+        raise ValueError(f"{source}: {key} = {shown(v)}: must be {what}")
+    return v[0], v[1]
+
+
 def design_settings(values: Mapping[str, Any], source: str = "design") -> dict[str, Any]:
     """The parameters a mapping sets, checked and normalised (floats, tuples, angles in rad);
-    ``name`` and ``description`` are skipped. ``source`` names the mapping in errors."""
-    unknown = sorted(set(values) - set(KEYS) - set(DEG_KEYS) - {"name", "description"})
-    if unknown:
-        raise ValueError(
-            f"{source}: unknown key {unknown[0]!r}; the keys are {', '.join([*KEYS, *DEG_KEYS])}"
-        )
+    ``name`` and ``description`` are skipped (they must be strings). ``source`` names the
+    mapping in errors, each of which also names the key."""
+    if not isinstance(values, Mapping):
+        raise TypeError(f"{source}: must be a mapping of parameter names, got {type(values).__name__}")
+    for k in values:
+        if k not in KEYS and k not in DEG_KEYS and k not in ("name", "description"):
+            raise _unknown_key(source, k)
+    for k in ("name", "description"):
+        if k in values and not isinstance(values[k], str):
+            raise ValueError(f"{source}: {k} = {shown(values[k])}: must be a string")
     for deg, rad in DEG_KEYS.items():
         if deg in values and rad in values:
             raise ValueError(f"{source}: {deg} and {rad} both given; give one of them")
@@ -84,27 +114,22 @@ def design_settings(values: Mapping[str, Any], source: str = "design") -> dict[s
         name = deg_key or key
         v = values[name]
         if kind == "length":
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
-                raise ValueError(f"{source}: {key} = {v!r}: must be a number (mm)")
-            out[key] = float(v)
+            out[key] = _real(source, key, v, "mm")
         elif kind == "range":
-            if (
-                not isinstance(v, (list, tuple))
-                or len(v) != 2
-                or not all(isinstance(e, (int, float)) and not isinstance(e, bool) for e in v)
-            ):
-                unit = "deg" if deg_key else ("rad" if key.startswith("theta") else "mm")
-                raise ValueError(f"{source}: {name} = {v!r}: must be [low, high], two numbers ({unit})")
-            lo, hi = (math.radians(e) for e in v) if deg_key else (float(e) for e in v)
-            out[key] = (lo, hi)
+            unit = "deg" if deg_key else ("rad" if key.startswith("theta") else "mm")
+            lo, hi = (_real(source, name, e, unit)
+                      for e in _pair(source, name, v, f"[low, high], two numbers ({unit})"))
+            out[key] = (math.radians(lo), math.radians(hi)) if deg_key else (lo, hi)
         else:
-            if (
-                not isinstance(v, (list, tuple))
-                or len(v) != 2
-                or not all(isinstance(e, int) and not isinstance(e, bool) for e in v)
-            ):
-                raise ValueError(f"{source}: {key} = {v!r}: must be [plane_A, plane_B], two integers")
-            out[key] = (int(v[0]), int(v[1]))
+            planes = _pair(source, key, v, "[plane_A, plane_B], two integers")
+            if not all(isinstance(e, int) and not isinstance(e, bool) for e in planes):
+                raise ValueError(f"{source}: {key} = {shown(v)}: must be [plane_A, plane_B], two integers")
+            lo, hi = _PLANE_RANGE
+            if not all(lo <= e <= hi for e in planes):
+                raise ValueError(
+                    f"{source}: {key} = {shown(v)}: plane numbers must be integers from {lo} to {hi}"
+                )
+            out[key] = (int(planes[0]), int(planes[1]))
     return out
 
 
@@ -117,34 +142,19 @@ def design_from_mapping(values: Mapping[str, Any], source: str = "design") -> De
         raise ValueError(f"{source}: {e}") from None
 
 
-def _read_toml(path: str | Path) -> tuple[dict[str, Any], str]:
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ValueError(f"design file {str(p)!r}: {e.strerror or e}") from None
-    except UnicodeDecodeError as e:
-        raise ValueError(f"design file {str(p)!r}: not UTF-8 text: {e}") from None
-    try:
-        return tomllib.loads(text), f"design file {str(p)!r}"
-    except tomllib.TOMLDecodeError as e:
-        raise ValueError(f"design file {str(p)!r}: not valid TOML: {e}") from None
-
-
 def load_design(path: str | Path) -> Design:
     """Reads a design from a TOML file (keys as in :data:`KEYS` or :data:`DEG_KEYS`; missing keys
-    take their defaults, :data:`DERIVED`)."""
-    values, source = _read_toml(path)
+    take their defaults, :data:`DERIVED`). Any failure is a ValueError naming the file: a path
+    that is empty, missing, not a regular file or larger than 1 MiB, text that is not UTF-8 or
+    not TOML, and every bad key or value (named too)."""
+    values, source = read_toml(path, "design file")
     return design_from_mapping(values, source=source)
 
 
 def load_design_settings(path: str | Path) -> tuple[Design, dict[str, Any], str | None]:
     """A design file's design, the parameters it sets (normalised) and its ``name``."""
-    values, source = _read_toml(path)
-    name = values.get("name")
-    if name is not None and not isinstance(name, str):
-        raise ValueError(f"{source}: name = {name!r}: must be a string")
-    return design_from_mapping(values, source), design_settings(values, source), name
+    values, source = read_toml(path, "design file")
+    return design_from_mapping(values, source), design_settings(values, source), values.get("name")
 
 
 def minimal_settings(design: Design) -> dict[str, Any]:
