@@ -10,7 +10,8 @@ spreads batches of designs over a ``concurrent.futures.Executor``: in-process by
 dict of NumPy columns in design order. Units: mm.
 
 A sweep with ``results_file`` appends each finished batch to a JSON-lines file; running the same
-sweep again skips the batches already there, so an interrupted sweep resumes.
+sweep again skips the batches already there, so an interrupted sweep resumes. A sweep holds at
+most :data:`MAX_DESIGNS` designs, checked before anything is allocated.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from __future__ import annotations
 import ast
 import concurrent.futures as cf
 import csv
+import difflib
 import hashlib
 import itertools
 import json
@@ -35,6 +37,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._core import Design, Grid
+from ._files import shown
 from .workspace import design_grid
 
 FloatArray = npt.NDArray[np.float64]
@@ -44,6 +47,16 @@ Progress = bool | Callable[[int, int], None]
 #: The design parameters a sweep can vary (mm); every other parameter comes from the base design.
 PARAMETERS: tuple[str, ...] = ("L1", "L2", "L3", "L4", "L5", "L6", "rod_diameter")
 _LENGTHS = frozenset(PARAMETERS) - {"L6", "rod_diameter"}
+
+#: The most designs one sweep takes. A sweep holds every design, its key and its row in memory:
+#: 10^6 designs on the 1 mm grid take 1.9 GB and 60 s in-process (a 230 MB results file), so
+#: 10^7 would not fit a 16 GB machine. A larger study is several sweeps: sub-ranges of one
+#: parameter, or Latin hypercubes with different seeds, each with its own results file.
+MAX_DESIGNS = 10**6
+
+#: The longest constraint expression (characters); a longer one is a mistake, and a deep one
+#: would exhaust the recursion of the parser and of the evaluation.
+MAX_EXPRESSION = 500
 
 #: The objectives a sweep computes, with their meaning (mm, mm², dimensionless indices).
 OBJECTIVES: dict[str, str] = {
@@ -109,18 +122,79 @@ class DesignSamples:
         return [self.design(k) for k in range(len(self))]
 
 
-def _number(name: str, v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} = {v!r}: must be a number (mm)")
-    x = float(v)
+def _number(name: str, v: Any, unit: str = "mm") -> float:
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} = {shown(v)}: must be a number ({unit})")
+    try:
+        x = float(v)
+    except OverflowError:  # an integer beyond float range
+        x = math.inf
     if not math.isfinite(x):
-        raise ValueError(f"{name} = {x}: must be finite")
+        raise ValueError(f"{name} = {shown(v)}: must be a finite number ({unit})")
     return x
 
 
-def _check_parameter(name: str, where: str) -> None:
+def suggestion(name: Any, known: Iterable[str]) -> str:
+    """``; did you mean 'X'?`` for the known name closest to a mistyped one, else ``""``."""
+    close = difflib.get_close_matches(name, list(known), n=1) if isinstance(name, str) else []
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+def _check_parameter(name: Any, where: str) -> None:
     if name not in PARAMETERS:
-        raise ValueError(f"{where}: unknown parameter {name!r}; the parameters are {', '.join(PARAMETERS)}")
+        raise ValueError(f"{where}: unknown parameter {shown(name)}{suggestion(name, PARAMETERS)} "
+                         f"(the parameters are {', '.join(PARAMETERS)})")
+
+
+def check_design_count(n: int, where: str) -> None:
+    """Refuses a sweep of more than :data:`MAX_DESIGNS` designs, before it is allocated."""
+    if n > MAX_DESIGNS:
+        raise ValueError(
+            f"{where}: {n} designs, more than the limit of {MAX_DESIGNS} per sweep; split the sweep "
+            "into several (sub-ranges of one parameter, or Latin hypercubes with other seeds), each "
+            "with its own results file"
+        )
+
+
+def _check_length(name: str, lo: float, where: str) -> None:
+    if name in _LENGTHS and lo <= 0.0:
+        raise ValueError(f"{where} holds {lo:g}: {name} is a length, it must be > 0 mm")
+    if name == "rod_diameter" and lo < 0.0:
+        raise ValueError(f"{where} holds {lo:g}: rod_diameter must be >= 0 mm")
+
+
+def check_values(name: str, values: Any, where: str) -> list[float]:
+    """The values of parameter ``name`` to sweep, as floats: a non-empty list of finite numbers
+    (mm), lengths > 0. ``where`` names the list in errors (``values['L2']``)."""
+    _check_parameter(name, where)
+    if isinstance(values, (str, bytes, Mapping)) or not isinstance(values, Iterable):
+        raise ValueError(f"{where} = {shown(values)}: must be a list of numbers (mm)")
+    vs = [_number(f"{where}[{i}]", v) for i, v in enumerate(values)]
+    if not vs:
+        raise ValueError(f"{where} is empty: give at least one value")
+    _check_length(name, min(vs), where)
+    return vs
+
+
+def check_bounds(name: str, bounds: Any, where: str) -> tuple[float, float]:
+    """The (low, high) bounds of parameter ``name`` (mm): two finite numbers, low < high,
+    lengths > 0. ``where`` names them in errors (``bounds['L2']``)."""
+    _check_parameter(name, where)
+    if isinstance(bounds, (str, bytes, Mapping)) or not isinstance(bounds, Sequence) or len(bounds) != 2:
+        raise ValueError(f"{where} = {shown(bounds)}: must be [low, high], two numbers (mm)")
+    lo, hi = (_number(f"{where}[{i}]", v) for i, v in enumerate(bounds))
+    if not lo < hi:
+        raise ValueError(f"{where} = [{lo:g}, {hi:g}]: low must be < high")
+    _check_length(name, lo, where)
+    return lo, hi
+
+
+def check_count(name: str, v: Any, low: int) -> int:
+    """An integer >= ``low`` (a count or a seed; booleans and floats such as 1e6 are refused)."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)) or v < low:
+        hint = f" (write {int(v)}, not {v!r})" if isinstance(v, float) and v.is_integer() and v >= low else ""
+        raise ValueError(f"{name} = {shown(v)}: must be an integer >= {low}{hint}")
+    return int(v)
 
 
 _BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv}
@@ -131,10 +205,13 @@ def _parse_constraint(target: str, expr: str | float) -> tuple[ast.expr | float,
     """An expression over parameter names, numbers, + − × / and parentheses, and its names."""
     if not isinstance(expr, str):
         return _number(f"constraints[{target!r}]", expr), set()
+    if len(expr) > MAX_EXPRESSION:
+        raise ValueError(f"constraints[{target!r}]: an expression of {len(expr)} characters; "
+                         f"at most {MAX_EXPRESSION}")
     try:
         tree = ast.parse(expr, mode="eval").body
-    except SyntaxError:
-        raise ValueError(f"constraints[{target!r}] = {expr!r}: not an expression") from None
+    except (SyntaxError, RecursionError, MemoryError):  # MemoryError: the parser's nesting limit
+        raise ValueError(f"constraints[{target!r}] = {shown(expr)}: not an expression") from None
     names: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Name):
@@ -152,10 +229,11 @@ def _parse_constraint(target: str, expr: str | float) -> tuple[ast.expr | float,
 
 
 def _evaluate(node: ast.expr | float, cols: Mapping[str, FloatArray]) -> Any:
+    # NumPy scalars, so that 1/0 between constants is inf (refused after) as between columns.
     if isinstance(node, float):
-        return node
+        return np.float64(node)
     if isinstance(node, ast.Constant):
-        return float(node.value)  # type: ignore[arg-type]  # only numbers pass the parser
+        return np.float64(node.value)  # type: ignore[arg-type]  # only numbers pass the parser
     if isinstance(node, ast.Name):
         return cols[node.id]
     if isinstance(node, ast.UnaryOp):
@@ -171,7 +249,10 @@ def _complete(
     b = base if base is not None else Design.paper()
     n = len(next(iter(sampled.values())))
     rules: dict[str, tuple[ast.expr | float, set[str]]] = {}
-    for target, expr in (constraints or {}).items():
+    exprs = {} if constraints is None else constraints
+    if not isinstance(exprs, Mapping):
+        raise ValueError(f"constraints = {shown(exprs)}: must be a mapping of parameter names")
+    for target, expr in exprs.items():
         _check_parameter(target, "constraints")
         if target in sampled:
             raise ValueError(f"constraints: {target} is both sampled and constrained; give it one of the two")
@@ -187,8 +268,15 @@ def _complete(
         if not ready:
             raise ValueError(f"constraints: circular definition among {', '.join(sorted(todo))}")
         for t in ready:
-            value = _evaluate(todo.pop(t)[0], cols)
+            with np.errstate(all="ignore"):
+                value = _evaluate(todo.pop(t)[0], cols)
             cols[t] = np.broadcast_to(np.asarray(value, dtype=np.float64), (n,)).copy()
+            bad = np.flatnonzero(~np.isfinite(cols[t]))
+            if bad.size:
+                raise ValueError(
+                    f"constraints[{t!r}] = {shown(exprs[t])} is {cols[t][bad[0]]} for design {bad[0]} "
+                    "(a division by zero or an overflow)"
+                )
     return DesignSamples({p: np.ascontiguousarray(cols[p], dtype=np.float64) for p in PARAMETERS}, b)
 
 
@@ -209,19 +297,8 @@ def grid_designs(
     """
     if not values:
         raise ValueError("values is empty: name at least one parameter to sweep")
-    axes: dict[str, list[float]] = {}
-    for name, vs in values.items():
-        _check_parameter(name, "values")
-        if isinstance(vs, (str, bytes)) or not isinstance(vs, Iterable):
-            raise ValueError(f"values[{name!r}] = {vs!r}: must be a list of numbers (mm)")
-        vs = [_number(f"values[{name!r}]", v) for v in vs]
-        if not vs:
-            raise ValueError(f"values[{name!r}] is empty: give at least one value")
-        if name in _LENGTHS and min(vs) <= 0.0:
-            raise ValueError(f"values[{name!r}] holds {min(vs)}: lengths must be > 0 mm")
-        if name == "rod_diameter" and min(vs) < 0.0:
-            raise ValueError(f"values['rod_diameter'] holds {min(vs)}: must be >= 0 mm")
-        axes[name] = vs
+    axes = {name: check_values(name, vs, f"values[{shown(name)}]") for name, vs in values.items()}
+    check_design_count(math.prod(len(vs) for vs in axes.values()), "values")
     rows = np.array(list(itertools.product(*axes.values())), dtype=np.float64)
     sampled = {name: rows[:, i].copy() for i, name in enumerate(axes)}
     return _complete(sampled, base, constraints)
@@ -238,23 +315,15 @@ def lhs_designs(
     """``n`` designs from a Latin hypercube over the given (low, high) bounds (mm): each
     parameter's range is cut into n equal strata and each stratum holds one design, drawn with
     ``np.random.default_rng(seed)``. Other parameters as in :func:`grid_designs`."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n = {n!r}: must be an integer >= 1 (designs)")
+    n = check_count("n", n, 1)
+    check_design_count(n, "n")
+    seed = check_count("seed", seed, 0)
     if not bounds:
         raise ValueError("bounds is empty: name at least one parameter to sweep")
+    checked = {name: check_bounds(name, b, f"bounds[{shown(name)}]") for name, b in bounds.items()}
     rng = np.random.default_rng(seed)
     sampled: dict[str, FloatArray] = {}
-    for name, b in bounds.items():
-        _check_parameter(name, "bounds")
-        if isinstance(b, (str, bytes)) or not isinstance(b, Sequence) or len(b) != 2:
-            raise ValueError(f"bounds[{name!r}] = {b!r}: must be (low, high), two numbers (mm)")
-        lo, hi = (_number(f"bounds[{name!r}]", v) for v in b)
-        if not lo < hi:
-            raise ValueError(f"bounds[{name!r}] = ({lo}, {hi}): low must be < high")
-        if name in _LENGTHS and lo <= 0.0:
-            raise ValueError(f"bounds[{name!r}] = ({lo}, {hi}): lengths must be > 0 mm")
-        if name == "rod_diameter" and lo < 0.0:
-            raise ValueError(f"bounds['rod_diameter'] = ({lo}, {hi}): must be >= 0 mm")
+    for name, (lo, hi) in checked.items():
         u = (rng.permutation(int(n)) + rng.random(int(n))) / int(n)
         sampled[name] = lo + u * (hi - lo)
     return _complete(sampled, base, constraints)
@@ -276,10 +345,13 @@ class GridSpec:
     y_max: float | None = None
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.step) and self.step > 0.0):
-            raise ValueError(f"grid step = {self.step}: must be a finite number > 0 mm")
-        if self.y_max is not None and not (math.isfinite(self.y_max) and self.y_max > 0.0):
-            raise ValueError(f"grid y_max = {self.y_max}: must be a finite number > 0 mm")
+        for name in ("step", "x_anchor", "y_anchor", "y_max"):
+            if name != "y_max" or self.y_max is not None:
+                _number(f"grid {name}", getattr(self, name))
+        if not self.step > 0.0:
+            raise ValueError(f"grid step = {self.step:g}: must be > 0 mm")
+        if self.y_max is not None and not self.y_max > 0.0:
+            raise ValueError(f"grid y_max = {self.y_max:g}: must be > 0 mm")
 
     def for_design(self, design: Design) -> Grid:
         return design_grid(design, step=self.step, x_anchor=self.x_anchor, y_anchor=self.y_anchor,
@@ -292,11 +364,11 @@ def _grid_spec(grid: GridSpec | Grid | Mapping[str, Any] | None) -> GridSpec | G
     if isinstance(grid, (GridSpec, Grid)):
         return grid
     if isinstance(grid, Mapping):
-        unknown = sorted(set(grid) - {"step", "x_anchor", "y_anchor", "y_max"})
+        keys = ("step", "x_anchor", "y_anchor", "y_max")
+        unknown = [k for k in grid if k not in keys]
         if unknown:
-            raise ValueError(
-                f"grid: unknown key {unknown[0]!r}; the keys are step, x_anchor, y_anchor, y_max"
-            )
+            raise ValueError(f"grid: unknown key {shown(unknown[0])}{suggestion(unknown[0], keys)} "
+                             f"(the keys are {', '.join(keys)})")
         kw = {k: (None if v is None else _number(f"grid {k}", v)) for k, v in grid.items()}
         return GridSpec(**kw)  # type: ignore[arg-type]  # keys checked above
     raise TypeError(f"grid must be a GridSpec, a Grid or a mapping, got {type(grid).__name__}")
@@ -419,42 +491,118 @@ def _fingerprint(items: Sequence[Any], grid: Any, objectives: Sequence[str], nor
 
 
 class _ResultsFile:
-    """JSON lines: a header naming the sweep, then one line per finished batch."""
+    """JSON lines: a header naming the sweep, then one line per finished batch.
 
-    def __init__(self, path: Path, header: dict[str, Any]) -> None:
+    Resuming reads the file strictly and never rewrites it: a file that is not this sweep's, or
+    holds a line it cannot read as a batch of this sweep, is refused with the line and what is
+    wrong. The one exception is a last line without its newline that does not parse: that is a
+    write cut short by an interruption, and it is cut off so that the batch is redone."""
+
+    _advice = "delete it or choose another results file"
+
+    def __init__(self, path: Path, header: dict[str, Any], sizes: Sequence[int], width: int) -> None:
         self.path = path
+        self.name = f"results file {str(path)!r}"
         self.done: dict[int, list[list[float]]] = {}
-        lines: list[str] = []
-        if path.exists():
-            lines = path.read_text(encoding="utf-8").splitlines()
-        if lines:
-            try:
-                old = json.loads(lines[0])
-            except json.JSONDecodeError:
-                old = {}
-            if old.get("fingerprint") != header["fingerprint"]:
-                raise ValueError(
-                    f"results_file {str(path)!r} holds another sweep (other designs, grid, objectives "
-                    "or chunksize); delete it or choose another file"
-                )
-            for line in lines[1:]:
+        try:
+            if path.exists() and path.stat().st_size > 0:
+                self._resume(header, sizes, width)
+            else:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                path.write_text(json.dumps(header) + "\n", encoding="utf-8")
+        except OSError as e:
+            raise ValueError(f"{self.name}: {e.strerror or e}") from None
+
+    def _resume(self, header: dict[str, Any], sizes: Sequence[int], width: int) -> None:
+        if not self.path.is_file():
+            raise ValueError(f"{self.name}: not a regular file")
+        first_line: dict[int, int] = {}
+        end = 0  # the end of the last line read whole
+        whole = True
+        with self.path.open("rb") as f:
+            for number, raw in enumerate(f, start=1):
+                whole = raw.endswith(b"\n")
                 try:
-                    rec = json.loads(line)
-                    self.done[int(rec["chunk"])] = rec["rows"]
-                except (json.JSONDecodeError, KeyError, TypeError, ValueError):
-                    break  # a line cut short by an interruption: redo from here
-        path.parent.mkdir(parents=True, exist_ok=True)
-        # Rewrite the valid prefix, so that a cut line does not stay in the middle of the file.
-        with path.open("w", encoding="utf-8") as f:
-            f.write(json.dumps(header) + "\n")
-            for k, rows in sorted(self.done.items()):
-                f.write(json.dumps({"chunk": k, "rows": rows}) + "\n")
+                    rec = json.loads(raw.decode("utf-8"))
+                except (UnicodeDecodeError, json.JSONDecodeError) as e:
+                    if not whole and number > 1:
+                        break  # an interrupted write: cut it off, its batch is redone
+                    if not whole:
+                        what = "header cut at line 1"
+                    elif isinstance(e, UnicodeDecodeError):
+                        what = f"line {number} is not UTF-8 text"
+                    elif not raw.strip():
+                        what = f"line {number} is empty"
+                    else:
+                        what = f"line {number} is not JSON ({e.msg} at column {e.colno})"
+                    raise ValueError(f"{self.name}: {what}; {self._advice}") from None
+                if number == 1:
+                    self._check_header(rec, header)
+                else:
+                    k, rows = self._check_batch(rec, number, sizes, width)
+                    if k in first_line:
+                        raise ValueError(f"{self.name}: line {number}: batch {k} again (first at "
+                                         f"line {first_line[k]}); {self._advice}")
+                    first_line[k] = number
+                    self.done[k] = rows
+                end += len(raw)
+            else:
+                if not whole:  # a whole record whose newline was cut: complete it
+                    with self.path.open("ab") as out:
+                        out.write(b"\n")
+                return
+        with self.path.open("r+b") as out:
+            out.truncate(end)
+
+    def _check_header(self, rec: Any, header: dict[str, Any]) -> None:
+        if not isinstance(rec, dict) or rec.get("planar2t_sweep") != 1:
+            raise ValueError(f"{self.name}: line 1 is not a planar2t sweep header; {self._advice}")
+        if rec.get("fingerprint") != header["fingerprint"]:
+            raise ValueError(f"{self.name} holds another sweep (other designs, grid, objectives or "
+                             f"chunksize); {self._advice}")
+
+    def _check_batch(self, rec: Any, number: int, sizes: Sequence[int], width: int
+                     ) -> tuple[int, list[list[float]]]:
+        at = f"{self.name}: line {number}"
+        if not isinstance(rec, dict) or set(rec) != {"chunk", "rows"}:
+            raise ValueError(f'{at}: not a batch {{"chunk": K, "rows": [...]}}; {self._advice}')
+        k, rows = rec["chunk"], rec["rows"]
+        if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < len(sizes):
+            raise ValueError(f"{at}: chunk = {shown(k)}, expected a batch number from 0 to "
+                             f"{len(sizes) - 1}; {self._advice}")
+        if not isinstance(rows, list) or len(rows) != sizes[k]:
+            got = f"{len(rows)} rows" if isinstance(rows, list) else f"rows = {shown(rows)}"
+            raise ValueError(f"{at}: batch {k} has {got}, expected {sizes[k]}; {self._advice}")
+        for i, row in enumerate(rows):
+            if not isinstance(row, list) or len(row) != width:
+                got = f"{len(row)} fields" if isinstance(row, list) else shown(row)
+                raise ValueError(f"{at}: row {i} of batch {k} has {got}, expected {width}; {self._advice}")
+            for v in row:
+                if isinstance(v, bool) or not isinstance(v, (int, float)):
+                    raise ValueError(f"{at}: row {i} of batch {k} holds {shown(v)}, not a number; "
+                                     f"{self._advice}")
+        return k, rows
 
     def add(self, k: int, rows: list[list[float]]) -> None:
-        with self.path.open("a", encoding="utf-8") as f:
-            f.write(json.dumps({"chunk": k, "rows": rows}) + "\n")
-            f.flush()
+        try:
+            with self.path.open("a", encoding="utf-8") as f:
+                f.write(json.dumps({"chunk": k, "rows": rows}) + "\n")
+        except OSError as e:
+            raise ValueError(f"{self.name}: cannot write: {e.strerror or e}") from None
         self.done[k] = rows
+
+
+def resume_state(results_file: str | os.PathLike[str]) -> tuple[int, int]:
+    """(batches saved, batches in all) of a sweep's results file, e.g. to tell a user how far an
+    interrupted sweep got; (0, 0) for a file without a readable header."""
+    try:
+        with open(results_file, "rb") as f:
+            header = json.loads(f.readline().decode("utf-8"))
+            saved = sum(1 for line in f if line.endswith(b"\n"))
+        total = -(-int(header["designs"]) // int(header["chunksize"]))
+    except (OSError, ValueError, KeyError, TypeError, ZeroDivisionError):
+        return 0, 0
+    return saved, total
 
 
 class _Reporter:
@@ -551,16 +699,16 @@ def sweep(
         _check_start_method(executor)
     if chunksize is None:
         chunksize = auto_chunksize(n, executor)
-    elif isinstance(chunksize, bool) or not isinstance(chunksize, (int, np.integer)) or chunksize < 1:
-        raise ValueError(f"chunksize = {chunksize!r}: must be an integer >= 1")
-    chunksize = int(chunksize)
+    chunksize = check_count("chunksize", chunksize, 1)
     starts = list(range(0, n, chunksize))
 
     store = None
     if results_file is not None:
         fp = _fingerprint(keys, g, objs, norm, path, chunksize)
-        store = _ResultsFile(Path(results_file), {"planar2t_sweep": 1, "fingerprint": fp, "designs": n,
-                                                  "chunksize": chunksize, "objectives": objs})
+        header = {"planar2t_sweep": 1, "fingerprint": fp, "designs": n, "chunksize": chunksize,
+                  "objectives": objs}
+        sizes = [min(chunksize, n - start) for start in starts]
+        store = _ResultsFile(Path(results_file), header, sizes, len(objs))
         done: dict[int, list[list[float]]] = store.done
     else:
         done = {}
@@ -582,12 +730,27 @@ def sweep(
             for k in todo:
                 record(k, _evaluate_chunk(batch(k), g, objs, norm, path))
         else:
-            futures = {executor.submit(_evaluate_chunk, batch(k), g, objs, norm, path): k for k in todo}
+            # At most four tasks per worker in flight (all of them with the default chunksize):
+            # a small chunksize does not mean thousands of submissions before the first result,
+            # nor thousands of cancellations on Ctrl-C.
+            queue = iter(todo)
+            running: dict[cf.Future[list[list[float]]], int] = {}
+
+            def submit() -> None:
+                k = next(queue, None)
+                if k is not None:
+                    running[executor.submit(_evaluate_chunk, batch(k), g, objs, norm, path)] = k
+
+            for _ in range(4 * _worker_count(executor)):
+                submit()
             try:
-                for f in cf.as_completed(futures):
-                    record(futures[f], f.result())
+                while running:
+                    finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+                    for f in finished:
+                        record(running.pop(f), f.result())
+                        submit()
             finally:
-                for f in futures:
+                for f in running:
                     f.cancel()
     finally:
         reporter.close()
