@@ -24,6 +24,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from ._files import read_bytes
+
 #: Indirect Data 53 (MX(2.0) and X series): the first of the four token bytes.
 TOKEN_ADDRESS = 658
 TOKEN_SIZE = 4
@@ -50,14 +52,20 @@ class HomeStore:
         self.path = Path(path) if path is not None else default_path()
 
     def _load(self) -> dict[str, Any]:
-        try:
-            data = json.loads(self.path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
+        # A file that is not a state file is refused, never replaced by put(): it may be the
+        # user's (a mistyped --state or $PLANAR2T_STATE).
+        if not os.path.lexists(self.path):
             return {}
-        except (OSError, ValueError) as e:
-            raise ValueError(f"home state file {self.path} is unreadable ({e}); delete it and "
-                             "home again") from None
-        return data if isinstance(data, dict) else {}
+        name = f"home state file {str(self.path)!r}"
+        try:
+            data = json.loads(read_bytes(self.path, "home state file").decode("utf-8"))
+        except (UnicodeDecodeError, json.JSONDecodeError) as e:
+            raise ValueError(f"{name}: not JSON ({e}); if it is a planar2t state file, delete it "
+                             "and home again; else choose another --state") from None
+        if not isinstance(data, dict):
+            raise ValueError(f"{name}: holds {type(data).__name__}, not a planar2t state file (an "
+                             "object of homes); choose another --state")
+        return data
 
     def get(self, key: str) -> dict[str, Any] | None:
         """The saved entry of ``key`` (token, refs, transmission), or None."""
