@@ -334,15 +334,17 @@ def test_the_api_checks_counts_and_values_before_allocating(call, words) -> None
         assert w in str(e.value), str(e.value)
 
 
-def test_a_state_file_that_is_not_one_is_refused_not_overwritten(tmp_path) -> None:
+@pytest.mark.parametrize("text, words", [("[1, 2, 3]\n", "not a planar2t state file"),
+                                         ("[" * 100_000, "not JSON")], ids=["a list", "deep nesting"])
+def test_a_state_file_that_is_not_one_is_refused_not_overwritten(tmp_path, text, words) -> None:
     f = tmp_path / "homes.json"
-    f.write_text("[1, 2, 3]\n")
+    f.write_text(text)
     store = HomeStore(f)
-    with pytest.raises(ValueError, match="not a planar2t state file"):
+    with pytest.raises(ValueError, match=words):
         store.put("k", {"token": 1})
-    with pytest.raises(ValueError, match="not a planar2t state file"):
+    with pytest.raises(ValueError, match=words):
         store.get("k")
-    assert f.read_text() == "[1, 2, 3]\n"
+    assert f.read_text() == text
     with pytest.raises(ValueError, match="not a regular file"):
         HomeStore("/dev/zero").get("k")
     assert HomeStore(tmp_path / "none.json").get("k") is None
@@ -353,3 +355,39 @@ def test_a_sweep_of_the_limit_is_still_taken() -> None:
     assert len(sw.grid_designs({"L2": np.linspace(90, 130, 1000), "L3": np.linspace(15, 30, 1000)},
                                constraints={"L4": "L2"})) == sw.MAX_DESIGNS
     assert p2t.sweeps.MAX_DESIGNS == 10**6
+
+
+@pytest.mark.parametrize("kind", ["processes", "dask"])
+def test_ctrl_c_with_worker_processes_is_one_line_and_leaves_no_worker(tmp_path, capfd, monkeypatch,
+                                                                      kind) -> None:
+    # capfd: the workers write to the same stderr as this process, beyond sys.stderr.
+    if kind == "dask":
+        pytest.importorskip("distributed")
+    import multiprocessing
+
+    cfg = tmp_path / "sweep.toml"
+    cfg.write_text(_sweep("chunksize = 2", f'kind = "{kind}"\nworkers = 2\nchunksize = 1'))
+    argv = ["sweep", str(cfg), "--out", str(tmp_path / "out"), "--no-progress"]
+    steps: list[int] = []
+    real_step = sw._Reporter.step
+
+    def interrupted_after_two(self):  # as a Ctrl-C arriving while the workers evaluate
+        real_step(self)
+        steps.append(1)
+        if len(steps) == 2:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(sw._Reporter, "step", interrupted_after_two)
+    try:
+        rc = main(argv)
+    except KeyboardInterrupt:
+        pytest.fail("Ctrl-C escaped the CLI as a KeyboardInterrupt")
+    out, err = capfd.readouterr()
+    results = tmp_path / "out" / "sweep-partial.jsonl"
+    assert rc == 130 and out == ""
+    assert err.splitlines() == [f"planar2t: interrupted; 2 of 6 batches saved in {str(results)!r}: "
+                                "run the same command again to resume"], err
+    assert multiprocessing.active_children() == []
+    monkeypatch.setattr(sw._Reporter, "step", real_step)
+    assert main(argv) == 0
+    assert len(json.loads((tmp_path / "out" / "table.json").read_text())["design"]) == 6

@@ -391,8 +391,11 @@ def run_sweep(args: argparse.Namespace) -> int:
             raise ValueError(f"cannot write {str(e.filename or out)!r}: {e.strerror or e}") from None
     except KeyboardInterrupt:
         saved, total = resume_state(results)
-        print(f"planar2t: interrupted; {saved} of {total} batches saved in {str(results)!r}: "
-              "run the same command again to resume", file=sys.stderr)
+        if total:
+            print(f"planar2t: interrupted; {saved} of {total} batches saved in {str(results)!r}: "
+                  "run the same command again to resume", file=sys.stderr)
+        else:
+            print("planar2t: interrupted before the sweep began", file=sys.stderr)
         return 130
     except (ValueError, TypeError) as e:
         print(f"planar2t: error: {e}", file=sys.stderr)

@@ -59,7 +59,7 @@ class HomeStore:
         name = f"home state file {str(self.path)!r}"
         try:
             data = json.loads(read_bytes(self.path, "home state file").decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as e:
             raise ValueError(f"{name}: not JSON ({e}); if it is a planar2t state file, delete it "
                              "and home again; else choose another --state") from None
         if not isinstance(data, dict):

@@ -27,7 +27,7 @@ import math
 import operator
 import os
 import sys
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence, Sized
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -297,6 +297,9 @@ def grid_designs(
     """
     if not values:
         raise ValueError("values is empty: name at least one parameter to sweep")
+    if all(isinstance(vs, Sized) and not isinstance(vs, (str, bytes)) for vs in values.values()):
+        # Counted before the values are converted, as the product is before it is made.
+        check_design_count(math.prod(len(vs) for vs in values.values()), "values")
     axes = {name: check_values(name, vs, f"values[{shown(name)}]") for name, vs in values.items()}
     check_design_count(math.prod(len(vs) for vs in axes.values()), "values")
     rows = np.array(list(itertools.product(*axes.values())), dtype=np.float64)
