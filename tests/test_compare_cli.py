@@ -90,7 +90,7 @@ def test_sigterm_and_ctrl_c_exit_with_one_line(monkeypatch, capsys) -> None:  # 
     monkeypatch.setattr(compare_cli, "run_compare", terminated)
     before = signal.getsignal(signal.SIGTERM)
     assert main(["compare", "--out", "unused"]) == 143
-    assert capsys.readouterr().err == "planar2t: compare terminated (SIGTERM)\n"
+    assert capsys.readouterr().err == "planar2t: interrupted by SIGTERM\n"
     assert signal.getsignal(signal.SIGTERM) is before
 
     def interrupted(*args: object, **kwargs: object) -> None:
@@ -98,7 +98,7 @@ def test_sigterm_and_ctrl_c_exit_with_one_line(monkeypatch, capsys) -> None:  # 
 
     monkeypatch.setattr(compare_cli, "run_compare", interrupted)
     assert main(["compare", "--out", "unused"]) == 130
-    assert capsys.readouterr().err == "planar2t: compare interrupted\n"
+    assert capsys.readouterr().err == "planar2t: interrupted by SIGINT\n"
 
 
 def test_dominance_on_the_five_indices() -> None:

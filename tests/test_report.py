@@ -3,6 +3,7 @@ on other designs and on a design without workspace, and its page in a real brows
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 import subprocess
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 import planar2t as p2t
-from planar2t.report import build_report
+from planar2t.report import build_report, prepare_folder
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -56,6 +57,13 @@ def test_every_file_exists_and_every_image_is_valid(prototype_report: Path) -> N
         assert (prototype_report / link).exists(), link
     for section in ("Kinematics", "Singularities", "Workspace", "Dexterity", "error indices", "Errata"):
         assert section in html and section in md
+
+
+def test_the_report_marks_its_folder_and_vouches_for_its_design_toml(prototype_report: Path) -> None:
+    marker = json.loads((prototype_report / ".planar2t-report").read_text())
+    digest = hashlib.sha256((prototype_report / "design.toml").read_bytes()).hexdigest()
+    assert marker["planar2t"] == p2t.__version__ and marker["design.toml"] == [digest]
+    assert prepare_folder(prototype_report) == prototype_report  # a later run may write into it
 
 
 def test_the_headline_counts_only_printed_numbers(prototype_report: Path) -> None:
@@ -176,4 +184,5 @@ def test_an_unwritable_folder_is_one_line_and_exit_2(tmp_path: Path) -> None:
     blocker.write_text("not a folder")
     r = _cli("report", "--out", str(blocker / "report"), "--quiet")
     assert r.returncode == 2 and "Traceback" not in r.stderr
-    assert r.stderr.startswith("planar2t: error: cannot write the report") and r.stderr.count("\n") == 1
+    assert r.stderr.startswith(f"planar2t: error: cannot write {blocker / 'report'}: ")
+    assert r.stderr.count("\n") == 1

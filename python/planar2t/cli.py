@@ -1,26 +1,43 @@
 """The ``planar2t`` command line.
 
 Every command takes ``--design FILE.toml`` (default: the paper's prototype) and ``--json`` for
-machine-readable output; human output is a readable table. Exit status: 0 on success, 2 on bad
-input, 3 when a pose or joint pair is unreachable; ``report`` 1 when a row of the paper vs planar2t
-misses.
+machine-readable output; human output is a readable table.
+
+Exit status (:data:`EXIT_CODES`); every failure is one line on stderr starting with "planar2t: ":
+
+- 0 success; 1 ``report``: a row of the paper vs planar2t misses;
+- 2 bad input: a value, a file or folder that cannot be read or written, a config, out of memory;
+- 3 a pose or joint pair the mechanism cannot take;
+- 4 a safety check refused a motion; 5 a hardware or communication fault;
+- 128 + N on signal N: 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP;
+- 141 stdout closed (``| head -1``): nothing more is printed, as a pipeline expects.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import os
+import signal
 import sys
-from collections.abc import Callable, Sequence
-from typing import Any
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from ._core import Design, Grid
 from ._json import dumps
+from ._mpl import figure_format
+from ._output import OutputError, check_writable, writing
 from .design import load_design, load_design_settings, settings_to_toml
 from .errors import UnreachableError
+from .hardware_cli import STOP_SIGNALS, Interrupted
 from .indices import lci
 from .kinematics import fk, ik, jacobians, singularity
 from .workspace import design_grid, exact_workspace, global_indices, workspace
+
+if TYPE_CHECKING:
+    from _typeshed import SupportsWrite
 
 Handler = Callable[[argparse.Namespace], int]
 
@@ -151,7 +168,20 @@ def _grid(args: argparse.Namespace, d: Design) -> Grid:
     return design_grid(d, step=args.step, x_anchor=args.x_anchor, y_max=args.y_max)
 
 
+def _plot_file(args: argparse.Namespace) -> None:
+    """Refuses a ``--plot`` file that cannot be written before the computation that fills it."""
+    if args.plot is not None:
+        check_writable(args.plot, "--plot")
+        figure_format(args.plot)
+
+
+def _save_plot(fig: Any, path: str) -> None:
+    with writing(path):
+        fig.savefig(path, dpi=150, format=figure_format(path))
+
+
 def cmd_workspace(args: argparse.Namespace) -> int:
+    _plot_file(args)
     d = _design(args)
     g = _grid(args, d)
     w = workspace(d, g, indices=False)
@@ -177,14 +207,15 @@ def cmd_workspace(args: argparse.Namespace) -> int:
     ]
     rows += [(f"nodes failing {k}", v) for k, v in w.reason_counts().items() if v]
     emit(args, data, rows)
-    if args.plot:
+    if args.plot is not None:
         from .plotting import fig_workspace
 
-        fig_workspace(d, step=g.step).savefig(args.plot, dpi=150)
+        _save_plot(fig_workspace(d, step=g.step), args.plot)
     return 0
 
 
 def cmd_indices(args: argparse.Namespace) -> int:
+    _plot_file(args)
     d = _design(args)
     g = _grid(args, d)
     gi = global_indices(d, g)
@@ -209,23 +240,43 @@ def cmd_indices(args: argparse.Namespace) -> int:
             ("best LECI at y_P (mm)", gi.LECI_best_y),
         ],
     )
-    if args.plot:
+    if args.plot is not None:
         from .plotting import fig_error_indices
 
-        fig_error_indices(d, dof="Tx").savefig(args.plot, dpi=150)
+        _save_plot(fig_error_indices(d, dof="Tx"), args.plot)
     return 0
+
+
+def _open_port_failure(port: str) -> str | None:
+    """Why the serial port cannot be opened, or None once it was opened and closed: the report
+    learns it before its computation rather than a minute into it."""
+    from .dynamixel import Bus, DynamixelError
+
+    try:
+        Bus(port).close()
+    except DynamixelError as e:
+        return str(e)
+    except OSError as e:
+        return f"cannot open serial port {port!r}: {e.strerror or e}"
+    return None
 
 
 def cmd_report(args: argparse.Namespace) -> int:
     """Reproduces the paper into a folder; exit 1 when a row misses (see :mod:`planar2t.reproduce`),
-    4 when a safety check refuses a motion, 5 on a hardware fault, 130 on Ctrl-C."""
+    4 when a safety check refuses a motion, 5 on a hardware fault, 128 + N on signal N."""
     from .dynamixel import DynamixelError
     from .report import build_report
     from .robot import RobotError, SafetyError
 
+    design = _design(args)
+    failure = _open_port_failure(args.port) if args.port is not None else None
+    if failure is not None:
+        print(f"planar2t: hardware: {failure}; no motion was commanded", file=sys.stderr)
+        return 5
     try:
-        r = build_report(args.out, _design(args), port=args.port, quiet=args.quiet,
-                         compare=True if args.compare_with_paper else None)
+        r = build_report(args.out, design, port=args.port, quiet=args.quiet,
+                         compare=True if args.compare_with_paper else None, force=args.force,
+                         design_file=args.design)
     except SafetyError as e:
         print(f"planar2t: refused: {e}", file=sys.stderr)
         return 4
@@ -236,13 +287,16 @@ def cmd_report(args: argparse.Namespace) -> int:
         told = stop.message() if stop is not None else "the servos' state was not read back"
         print(f"planar2t: hardware: {e}; {told}", file=sys.stderr)
         return 5
+    except BrokenPipeError:
+        raise  # the progress display's stderr closed: main() is quiet about it
     except OSError as e:
-        where = f"{e.filename}: " if e.filename else ""
-        print(f"planar2t: error: cannot write the report: {where}{e.strerror or e}", file=sys.stderr)
+        # A write that names no file (a full disk fails on a flush) is one of the folder's.
+        where = e.filename or f"the report in {args.out!r}"
+        print(f"planar2t: error: cannot write {where}: {e.strerror or e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("planar2t: interrupted; the report folder is incomplete", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        started = os.path.isdir(args.out)
+        return _interrupted(e, f"the report in {args.out!r} is incomplete" if started else "")
     summary = {
         "out": str(r.out),
         "index": str(r.out / "index.html"),
@@ -293,16 +347,50 @@ def _grid_options(p: argparse.ArgumentParser, y_max: float | None) -> None:
     p.add_argument("--plot", metavar="FILE", help="also write the figure (PNG, SVG or PDF)")
 
 
+#: The exit codes of every command (the robot's 4 and 5 from :mod:`planar2t.hardware_cli`).
+EXIT_CODES: tuple[tuple[str, str], ...] = (
+    ("0", "success"),
+    ("1", "report: a row of the paper vs planar2t misses"),
+    ("2", "bad input: a value, a file or folder, a config; out of memory"),
+    ("3", "a pose or joint pair the mechanism cannot take"),
+    ("4", "a safety check refused a motion"),
+    ("5", "a hardware or communication fault"),
+    ("130, 143, 129", "Ctrl-C (SIGINT), SIGTERM, SIGHUP: 128 + the signal's number"),
+    ("141", "stdout closed (| head -1): quiet"),
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with the CLI's one-line failure (its usage stays under ``--help``), and a help
+    that lets a closed stdout through to :func:`main` (argparse would swallow it and exit 0)."""
+
+    def print_help(self, file: SupportsWrite[str] | None = None) -> None:
+        (file or sys.stdout).write(self.format_help())
+
+    def error(self, message: str) -> NoReturn:
+        where = self.prog.removeprefix("planar2t").strip()
+        print(f"planar2t: error: {where + ': ' if where else ''}{message} (see `{self.prog} --help`)",
+              file=sys.stderr)
+        raise SystemExit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="planar2t",
         description="Planar parallel robots with pure translations (Zou et al.): the 2-PPa robot.",
+        epilog="exit status (one line on stderr for each failure):\n"
+        + "\n".join(f"  {code:<15} {what}" for code, what in EXIT_CODES),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("report", help="reproduce the paper: an HTML/Markdown report folder")
     _common(p)
-    p.add_argument("--out", default="report", metavar="DIR", help="output folder (default ./report)")
+    p.add_argument("--out", default="report", metavar="DIR",
+                   help="output folder (default ./report): a new or empty one, or a report folder")
+    p.add_argument("--force", action="store_true",
+                   help="also write into a non-empty folder that holds no report (same-named files "
+                   "are replaced; the design input and a design.toml not the report's never are)")
     p.add_argument("--port", metavar="URL", help="run the experiment on hardware at this serial URL")
     p.add_argument("--quiet", action="store_true", help="no progress display")
     p.add_argument("--compare-with-paper", action="store_true",
@@ -368,16 +456,82 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+def _interrupted(e: KeyboardInterrupt, note: str = "") -> int:
+    """The line and the exit status (128 + the signal's number) of an interruption."""
+    signum = e.signum if isinstance(e, Interrupted) else int(signal.SIGINT)
+    print(f"planar2t: interrupted by {signal.Signals(signum).name}{'; ' + note if note else ''}",
+          file=sys.stderr)
+    return 128 + signum
+
+
+def _raise_interrupted(signum: int, frame: object) -> None:
+    raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def _stop_signals() -> Iterator[None]:
+    """SIGTERM and SIGHUP stop a command as Ctrl-C does (SIGINT keeps Python's own handler); a
+    signal the caller ignores (``nohup``) stays ignored."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = {}
+    for sig in STOP_SIGNALS:
+        if sig != signal.SIGINT and signal.getsignal(sig) is not signal.SIG_IGN:
+            old[sig] = signal.signal(sig, _raise_interrupted)
     try:
-        return int(args.func(args))
-    except UnreachableError as e:
-        print(f"planar2t: unreachable: {e}", file=sys.stderr)
-        return 3
-    except (ValueError, TypeError) as e:
-        print(f"planar2t: error: {e}", file=sys.stderr)
-        return 2
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+
+
+def _quiet_stdout() -> None:
+    """Points stdout at the null device, so that the interpreter's last flush of a closed pipe
+    prints nothing."""
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, sys.stdout.fileno())
+    except (AttributeError, OSError, ValueError):  # a stdout without a descriptor
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 (it lives as long as the process)
+    finally:
+        os.close(null)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs one command; returns its exit status (:data:`EXIT_CODES`), never raises."""
+    with _stop_signals():
+        try:
+            try:
+                args = build_parser().parse_args(argv)
+            except SystemExit as e:  # --help, or the parser's one-line error
+                sys.stdout.flush()
+                return 0 if e.code is None else e.code if isinstance(e.code, int) else 2
+            rc = int(args.func(args))
+            sys.stdout.flush()  # here, where a closed pipe can still be answered
+            return rc
+        except BrokenPipeError:
+            _quiet_stdout()
+            return 141
+        except KeyboardInterrupt as e:
+            return _interrupted(e)
+        except UnreachableError as e:
+            print(f"planar2t: unreachable: {e}", file=sys.stderr)
+            return 3
+        except MemoryError as e:  # the core's names the bytes and what to do
+            why = str(e) or "out of memory: the computation needs more than this machine has"
+            print(f"planar2t: error: {why}", file=sys.stderr)
+            return 2
+        except OutputError as e:
+            print(f"planar2t: error: {e}", file=sys.stderr)
+            return 2
+        except OSError as e:
+            where = f"{e.filename}: " if e.filename else ""
+            print(f"planar2t: error: {where}{e.strerror or e}", file=sys.stderr)
+            return 2
+        except (ValueError, TypeError) as e:
+            print(f"planar2t: error: {e}", file=sys.stderr)
+            return 2
 
 
 if __name__ == "__main__":

@@ -9,7 +9,8 @@ with ``--mechanism`` as ``userK-NAME.toml``); with
 ``--optimise`` also ``fronts.json``, ``fronts.png`` and ``optimise-cache.jsonl`` (every
 evaluation: running the same command again resumes an interrupted optimisation). Files are
 written beside and renamed, so an interruption never leaves half a file. Exit status: 0, 2 on
-bad input or an unwritable DIR, 130 on Ctrl-C, 143 on SIGTERM.
+bad input or a file of DIR that cannot be written (the line names it), 130 on Ctrl-C, 143 on
+SIGTERM, 129 on SIGHUP (:func:`planar2t.cli.main` answers the signals).
 """
 
 from __future__ import annotations
@@ -18,7 +19,6 @@ import argparse
 import csv
 import io
 import math
-import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -27,6 +27,7 @@ from typing import Any
 
 from ._core import Design, Grid
 from ._json import dumps
+from ._output import OutputError, writing
 from .design import load_design
 from .family import TOPOLOGY_SETS, FamilyRow, Footprint, analyse, compare, topologies
 from .mechanism import SINGULARITY_MARGIN, Mechanism, global_indices, load_mechanism, mechanism_to_toml
@@ -167,8 +168,17 @@ def table_csv(rows: Sequence[FamilyRow]) -> str:
 def _write(path: Path, text: str) -> None:
     # Written beside and renamed, so that an interrupted run never leaves half a file.
     tmp = path.with_name(path.name + ".part")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
+    with writing(path):
+        try:
+            tmp.write_text(text, encoding="utf-8")
+            tmp.replace(path)
+        finally:
+            tmp.unlink(missing_ok=True)
+
+
+def _save(fig: Any, path: Path) -> None:
+    with writing(path):
+        fig.savefig(path, dpi=110)
 
 
 def optimise_section(fronts: dict[str, Any], verdict: dict[str, Any]) -> str:
@@ -240,7 +250,7 @@ def run_optimise(
     proto = prototype_point(footprint=footprint)
     v = verdict(fronts, proto)
     _write(out / "fronts.json", dumps({"fronts": {n: f.rows() for n, f in fronts.items()}, "verdict": v}))
-    fig_fronts(fronts, proto).savefig(out / "fronts.png", dpi=110)
+    _save(fig_fronts(fronts, proto), out / "fronts.png")
     return optimise_section(fronts, v), v
 
 
@@ -271,7 +281,8 @@ def run_compare(
     proto = global_indices(Mechanism.from_design(d0), proto_grid).to_dict()
     proto["published"] = d0 == Design.paper()
     d = Path(out)
-    (d / "mechanisms").mkdir(parents=True, exist_ok=True)
+    with writing(d / "mechanisms"):
+        (d / "mechanisms").mkdir(parents=True, exist_ok=True)
     extra, verdict = "", None
     if optimise:
         names = [r.name for r in rows if r.indices is not None and r.indices.conditioned > 0]
@@ -299,23 +310,13 @@ def run_compare(
         users += r.group == "user"
         stem = f"user{users}-{r.name}" if r.group == "user" else r.name
         _write(d / "mechanisms" / f"{stem}.toml", mechanism_to_toml(r.mechanism))
-    fig_family_workspaces([r for r in rows if r.group in ("fig3", "user")] or rows[:6], fp).savefig(
-        d / "family_workspaces.png", dpi=110
-    )
-    fig_family_indices(rows).savefig(d / "family_indices.png", dpi=110)
+    _save(fig_family_workspaces([r for r in rows if r.group in ("fig3", "user")] or rows[:6], fp),
+          d / "family_workspaces.png")
+    _save(fig_family_indices(rows), d / "family_indices.png")
     return rows, summary
 
 
-class _TerminatedError(Exception):
-    """SIGTERM, turned into an exception so that the run stops between files."""
-
-
-def _on_sigterm(signum: int, frame: Any) -> None:
-    raise _TerminatedError
-
-
 def cmd_compare(args: argparse.Namespace) -> int:
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         design = load_design(args.design) if args.design else None
         mechanisms = [load_mechanism(f) for f in args.mechanism or []]
@@ -331,17 +332,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
             executor=args.executor,
             workers=args.workers,
         )
-    except KeyboardInterrupt:
-        print("planar2t: compare interrupted", file=sys.stderr)
-        return 130
-    except _TerminatedError:
-        print("planar2t: compare terminated (SIGTERM)", file=sys.stderr)
-        return 143
-    except OSError as e:
-        print(f"planar2t: error: cannot write {args.out!r}: {e.strerror or e}", file=sys.stderr)
+    except OSError as e:  # an OutputError names its file; others are of the folder
+        print(f"planar2t: error: {e}" if isinstance(e, OutputError) else
+              f"planar2t: error: cannot write {args.out!r}: {e.strerror or e}", file=sys.stderr)
         return 2
-    finally:
-        signal.signal(signal.SIGTERM, previous)
     if args.json:
         print(dumps({k: v for k, v in s.items() if k != "rows"}))
         return 0

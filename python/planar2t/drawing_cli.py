@@ -2,7 +2,8 @@
 forward kinematics of two slider positions), the workspace and the pose's indices beside it.
 
 A pose outside the workspace is drawn with its violated constraints in red and listed (exit 0);
-sliders that cannot be assembled exit 3; a bad file name or number exits 2.
+sliders that cannot be assembled exit 3; a bad number, or a file that cannot be written (checked
+before drawing, the line names it), exits 2.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import math
 from typing import Any
 
 from ._mpl import FIGURE_FORMATS, figure_format
+from ._output import check_writable, writing
 
 
 def cmd_draw(args: argparse.Namespace) -> int:
@@ -19,13 +21,16 @@ def cmd_draw(args: argparse.Namespace) -> int:
     from .kinematics import fk
     from .pose_drawing import pose_figure, pose_values
 
-    figure_format(args.out)  # refuse a bad name before drawing
+    check_writable(args.out, "--out")  # refuse a bad name before drawing
+    figure_format(args.out)
     d = _design(args)
     x, y = args.x, args.y
     if args.joints:
         p = fk(d, x, y, check_limits=False)
         x, y = p.x_P, p.y_P
-    pose_figure(d, x, y, beside=not args.alone).savefig(args.out, dpi=args.dpi)
+    fig = pose_figure(d, x, y, beside=not args.alone)
+    with writing(args.out):
+        fig.savefig(args.out, dpi=args.dpi)
     v = pose_values(d, x, y)
     v["file"] = str(args.out)
 

@@ -10,11 +10,20 @@ statements), and the errata of ``docs/errata.md`` with the computation behind ea
 
 For a design other than the prototype the circle of Sec. V is placed inside that design's
 workspace (:func:`place_circle`), and a section that cannot apply to the design says why.
+
+The report never destroys a file of the user's (:func:`prepare_folder`): it writes into a new or
+empty folder, marking it with :data:`MARKER`, or into one it marked before; any other folder only
+with ``force``; never into a folder that holds its design input, and never over a ``design.toml``
+it did not write.
 """
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
+import json
 import math
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -27,6 +36,7 @@ import numpy as np
 from . import __version__, report_page
 from ._core import Design
 from ._json import dumps
+from ._output import writing
 from .design import design_to_toml
 from .document import Block, Figure, Section, Table, fmt, render_html, render_markdown
 from .errata import errata
@@ -140,7 +150,8 @@ class Context:
 
     def write_json(self, name: str, data: Any) -> str:
         p = self.out / name
-        p.write_text(dumps(data) + "\n", encoding="utf-8")
+        with writing(p):
+            p.write_text(dumps(data) + "\n", encoding="utf-8")
         self.files.append(p)
         return name
 
@@ -199,7 +210,8 @@ def synthesis_section(ctx: Context) -> Section:
                 ]
             )
     diffs = compare_with_paper(s)
-    (ctx.out / "synthesis.csv").write_text(to_csv(s), encoding="utf-8")
+    with writing(ctx.out / "synthesis.csv"):
+        (ctx.out / "synthesis.csv").write_text(to_csv(s), encoding="utf-8")
     ctx.files.append(ctx.out / "synthesis.csv")
     ctx.write_json("synthesis.json", s.records())
     one_dof = sum(1 for e in s.excluded if e.dof == 1)
@@ -651,6 +663,126 @@ def _section_or_reason(ctx: Context, label: str, build: Callable[[Context], Sect
             f"This part cannot be computed for this design: {e}")
 
 
+# ---------------------------------------------------------------------------------------------
+# The report folder
+
+#: The file that marks a folder as a report folder: the planar2t version and the SHA-256 of each
+#: ``design.toml`` the report wrote there (the last :data:`_KEPT_DESIGNS`).
+MARKER = ".planar2t-report"
+_KEPT_DESIGNS = 16
+#: A ``design.toml`` larger than this is not one the report wrote (its are a few hundred bytes).
+_DESIGN_BYTES = 1 << 20
+#: How deep the report writes below its folder (``family/mechanisms/NAME.toml``).
+_DEPTH = 2
+
+
+class ReportFolderError(ValueError):
+    """The report would destroy a file that is not its own, or has no folder to write into."""
+
+
+def _marked_designs(outdir: Path) -> list[str] | None:
+    """The hashes of the design files the report wrote into ``outdir``; None without a marker."""
+    marker = outdir / MARKER
+    if not marker.is_file():
+        return None
+    try:
+        kept = json.loads(marker.read_text(encoding="utf-8")).get("design.toml", [])
+    except (OSError, UnicodeDecodeError, ValueError, AttributeError):
+        return []  # a marker the report cannot read vouches for no design file
+    return [h for h in kept if isinstance(h, str)] if isinstance(kept, list) else []
+
+
+def _mark(outdir: Path, designs: list[str]) -> None:
+    # Written beside and renamed: an interruption leaves the old marker or the new one.
+    marker, tmp = outdir / MARKER, outdir / (MARKER + ".part")
+    with writing(marker):
+        tmp.write_text(dumps({"planar2t": __version__, "design.toml": designs[-_KEPT_DESIGNS:]}) + "\n",
+                       encoding="utf-8")
+        tmp.replace(marker)
+
+
+def _sha256(path: Path) -> str | None:
+    try:
+        with path.open("rb") as f:
+            data = f.read(_DESIGN_BYTES + 1)
+    except OSError:
+        return None
+    return hashlib.sha256(data).hexdigest() if len(data) <= _DESIGN_BYTES else None
+
+
+def _holding(outdir: Path, design_file: str | Path) -> Path | None:
+    """The path under ``outdir`` (as deep as the report writes) that is ``design_file`` — the
+    file itself, a hard link or a symbolic link to it — or None."""
+    target = os.stat(design_file)
+    level = [outdir]
+    for _ in range(_DEPTH + 1):
+        below = []
+        for folder in level:
+            with contextlib.suppress(OSError), os.scandir(folder) as entries:
+                for e in entries:
+                    with contextlib.suppress(OSError):
+                        st = e.stat()
+                        if (st.st_dev, st.st_ino) == (target.st_dev, target.st_ino):
+                            return Path(e.path)
+                        if e.is_dir(follow_symlinks=False):
+                            below.append(Path(e.path))
+        level = below
+    return None
+
+
+def prepare_folder(out: str | Path, *, force: bool = False, design_file: str | Path | None = None) -> Path:
+    """The report folder ``out``, created and marked when it is new or empty; returns it.
+
+    Refuses (:class:`ReportFolderError`, one line naming the folder): an empty name (it would be
+    the current folder); a path that is not a folder; a non-empty folder without :data:`MARKER`
+    unless ``force`` (which then marks it); and, even with ``force``, a folder that holds
+    ``design_file`` (the file the design was read from) or a ``design.toml`` the report did not
+    write. Nothing is deleted: files of an earlier report that this one does not write stay."""
+    if not str(out).strip():
+        raise ReportFolderError(f"the report folder (--out) must be named, got {str(out)!r}: an "
+                                "empty name would write into the current folder")
+    outdir = Path(out)
+    if outdir.exists() and not outdir.is_dir():
+        raise ReportFolderError(f"the report folder {str(outdir)!r} exists and is not a folder")
+    designs = _marked_designs(outdir) if outdir.is_dir() else None
+    fresh = not outdir.exists() or not any(outdir.iterdir())
+    if designs is None and not fresh and not force:
+        raise ReportFolderError(
+            f"the report folder {str(outdir)!r} is not empty and holds no report (no {MARKER}): "
+            "its files could be overwritten; choose a new folder, or --force (force=True) to write "
+            "into it anyway")
+    if design_file is not None and outdir.is_dir():
+        held = _holding(outdir, design_file)
+        if held is not None:
+            raise ReportFolderError(
+                f"the report folder {str(outdir)!r} holds the design file {str(design_file)!r}"
+                + ("" if held == Path(design_file) else f" (as {str(held)!r})")
+                + ": the report could write over it; choose another folder (--force does not "
+                "change this)")
+    own = outdir / "design.toml"
+    if (own.exists() or own.is_symlink()) and (own.is_symlink() or _sha256(own) not in (designs or [])):
+        raise ReportFolderError(
+            f"{str(own)!r} is not a design file the report wrote (edited since, or another's): the "
+            "report would write over it; move it away or choose another folder (--force does not "
+            "change this)")
+    with writing(outdir):
+        outdir.mkdir(parents=True, exist_ok=True)
+    if designs is None:
+        _mark(outdir, [])
+    return outdir
+
+
+def _write_design(outdir: Path, text: str) -> None:
+    """``design.toml``, its hash recorded in the marker first: an interruption between the two
+    leaves a design file the marker vouches for."""
+    designs = _marked_designs(outdir) or []
+    _mark(outdir, [*designs, hashlib.sha256(text.encode("utf-8")).hexdigest()])
+    path, tmp = outdir / "design.toml", outdir / "design.toml.part"
+    with writing(path):
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(path)  # a new file: never through a link to another one
+
+
 def build_report(
     out: str | Path = "report",
     design: Design | None = None,
@@ -659,11 +791,15 @@ def build_report(
     quiet: bool = False,
     compare: bool | None = None,
     time_scale: float = 1.0,
+    force: bool = False,
+    design_file: str | Path | None = None,
 ) -> ReportResult:
     """Writes the report folder and returns its summary. ``compare`` (default: the design is the
     prototype) compares the paper's printed numbers with this design's, e.g. for an as-built
     prototype. ``time_scale`` runs the emulated experiment that many times faster than real time.
-    Raises :class:`NoWorkspaceError` for a design that reaches no pose."""
+    ``force`` and ``design_file`` (the file ``design`` was read from): see :func:`prepare_folder`,
+    which refuses before any computation. Raises :class:`NoWorkspaceError` for a design that
+    reaches no pose, :class:`ReportFolderError` for a folder it must not write into."""
     from .workspace import exact_workspace
 
     t0 = time.perf_counter()
@@ -671,8 +807,7 @@ def build_report(
     if exact_workspace(d) is None:
         raise NoWorkspaceError("the design reaches no pose (empty workspace): nothing to report; "
                                "`planar2t design check` shows its constraints")
-    outdir = Path(out)
-    outdir.mkdir(parents=True, exist_ok=True)
+    outdir = prepare_folder(out, force=force, design_file=design_file)
     cmp = is_paper_design(d) if compare is None else bool(compare)
     circle = place_circle(d)
     ctx = Context(d, outdir, cmp, port, circle, time_scale)
@@ -689,7 +824,7 @@ def build_report(
     progress.step("writing index.html and report.md")
     # The comparison goes first on the page; it is built last, once the experiment's row is in.
     sections.insert(0, reproduction_section(ctx))
-    (outdir / "design.toml").write_text(design_to_toml(d), encoding="utf-8")
+    _write_design(outdir, design_to_toml(d))
     title = "planar2t: Zou et al., a planar parallel robot with pure translations, reproduced"
     if is_paper_design(d):
         which = "the paper's prototype (Sec. IV-B)"
@@ -704,7 +839,8 @@ def build_report(
         "beside this page as CSV or JSON. Reference values are planar2t's own derivations, not the "
         "paper's. The readings of the paper are in `docs/errata.md`.",
     ]
-    (outdir / "index.html").write_text(render_html(title, intro, sections), encoding="utf-8")
-    (outdir / "report.md").write_text(render_markdown(title, intro, sections), encoding="utf-8")
+    for name, render in (("index.html", render_html), ("report.md", render_markdown)):
+        with writing(outdir / name):
+            (outdir / name).write_text(render(title, intro, sections), encoding="utf-8")
     progress.done()
     return ReportResult(outdir, ctx.checks, time.perf_counter() - t0, cmp)
