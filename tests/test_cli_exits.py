@@ -82,6 +82,12 @@ def _hard_link(tmp: Path) -> list[str]:
     return ["report", "--out", str(d), "--design", str(mine), "--force"]
 
 
+def _report_with_full_disk(tmp: Path) -> str:
+    d = _report_folder(tmp / "r")
+    _full(d, "synthesis.json")  # among the report's first files
+    return str(d)
+
+
 def _file(tmp: Path) -> str:
     (tmp / "a_file").write_text("mine")
     return str(tmp / "a_file")
@@ -124,6 +130,8 @@ CASES = [
          ("holds the design file",)),
     Case("report-design-hard-link", _hard_link, 2, ("report.md",)),
     Case("report-edited-design-toml", _edited_design, 2, ("design.toml", "not a design file")),
+    Case("report-disk-full", lambda t: ["report", "--quiet", "--out", _report_with_full_disk(t)], 2,
+         ("synthesis.json: No space left on device",), False),
     Case("report-port-missing", lambda t: ["report", "--out", str(t / "r"), "--port",
                                            "/dev/nonexistent"], 5, ("hardware", "/dev/nonexistent")),
 ]

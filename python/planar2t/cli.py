@@ -471,13 +471,13 @@ def _raise_interrupted(signum: int, frame: object) -> None:
 @contextlib.contextmanager
 def _stop_signals() -> Iterator[None]:
     """SIGTERM and SIGHUP stop a command as Ctrl-C does (SIGINT keeps Python's own handler); a
-    signal the caller ignores (``nohup``) stays ignored."""
+    signal the caller ignores (``nohup``) or handles outside Python stays so."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     old = {}
     for sig in STOP_SIGNALS:
-        if sig != signal.SIGINT and signal.getsignal(sig) is not signal.SIG_IGN:
+        if sig != signal.SIGINT and signal.getsignal(sig) not in (signal.SIG_IGN, None):
             old[sig] = signal.signal(sig, _raise_interrupted)
     try:
         yield

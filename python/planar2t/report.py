@@ -670,7 +670,8 @@ def _section_or_reason(ctx: Context, label: str, build: Callable[[Context], Sect
 #: ``design.toml`` the report wrote there (the last :data:`_KEPT_DESIGNS`).
 MARKER = ".planar2t-report"
 _KEPT_DESIGNS = 16
-#: A ``design.toml`` larger than this is not one the report wrote (its are a few hundred bytes).
+#: A ``design.toml`` larger than this is not one the report wrote (the report's hold a few hundred
+#: bytes).
 _DESIGN_BYTES = 1 << 20
 #: How deep the report writes below its folder (``family/mechanisms/NAME.toml``).
 _DEPTH = 2
@@ -713,7 +714,10 @@ def _sha256(path: Path) -> str | None:
 def _holding(outdir: Path, design_file: str | Path) -> Path | None:
     """The path under ``outdir`` (as deep as the report writes) that is ``design_file`` — the
     file itself, a hard link or a symbolic link to it — or None."""
-    target = os.stat(design_file)
+    try:
+        target = os.stat(design_file)
+    except OSError:
+        return None  # gone since it was read: nothing left to write over
     level = [outdir]
     for _ in range(_DEPTH + 1):
         below = []
