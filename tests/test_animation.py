@@ -82,9 +82,7 @@ def test_bad_sources_are_refused_naming_them(tmp_path):
 
 
 def test_run_animate_writes_the_run_and_refuses_a_bad_name_before_moving(tmp_path, capsys):
-    with pytest.raises(SystemExit) as e:
-        main(["run", "circle", "--animate", str(tmp_path / "x.avi")])
-    assert e.value.code == 2
+    assert main(["run", "circle", "--animate", str(tmp_path / "x.avi")]) == 2
     assert "format follows the file name" in capsys.readouterr().err
     # A short stretch of the circle, to keep the test quick.
     path = tmp_path / "arc.csv"
