@@ -118,6 +118,8 @@ CASES = [
          ("cannot write", "w.png: No space left on device"), False),
     Case("draw-no-folder", lambda t: ["draw", "110", "90", "--out", "/nonexistent/x.svg"], 2,
          ("cannot write /nonexistent/x.svg",)),
+    Case("draw-dpi-absurd", lambda t: ["draw", "110", "90", "--out", str(t / "x.png"), "--dpi", "100000"],
+         2, ("--dpi = 100000",)),
     Case("draw-disk-full", lambda t: ["draw", "110", "90", "--out", _full(t, "x.svg")], 2,
          ("x.svg: No space left on device",), False),
     Case("report-out-empty", lambda t: ["report", "--out", ""], 2, ("--out", "''")),

@@ -15,12 +15,17 @@ from typing import Any
 from ._mpl import FIGURE_FORMATS, figure_format
 from ._output import check_writable, writing
 
+#: The resolutions a PNG is drawn at: beyond 1200 dpi the figure's pixels take gigabytes.
+DPI = (10, 1200)
+
 
 def cmd_draw(args: argparse.Namespace) -> int:
     from .cli import _design, emit
     from .kinematics import fk
     from .pose_drawing import pose_figure, pose_values
 
+    if not DPI[0] <= args.dpi <= DPI[1]:
+        raise ValueError(f"--dpi = {args.dpi}: must be in [{DPI[0]}, {DPI[1]}]")
     check_writable(args.out, "--out")  # refuse a bad name before drawing
     figure_format(args.out)
     d = _design(args)
@@ -57,7 +62,8 @@ def add_draw_command(subparsers: Any) -> None:
     p.add_argument("--out", required=True, metavar="FILE",
                    help=f"the figure ({', '.join('.' + f for f in FIGURE_FORMATS)})")
     p.add_argument("--alone", action="store_true", help="without the workspace panel")
-    p.add_argument("--dpi", type=int, default=120, help="resolution of a PNG (default 120)")
+    p.add_argument("--dpi", type=int, default=120,
+                   help=f"resolution of a PNG, {DPI[0]} to {DPI[1]} (default 120)")
     p.add_argument("--design", metavar="FILE.toml", help="design file (default: the prototype)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=cmd_draw)
