@@ -499,7 +499,8 @@ def _quiet_stdout() -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Runs one command; returns its exit status (:data:`EXIT_CODES`), never raises."""
+    """Runs one command and returns its exit status (:data:`EXIT_CODES`): a failure is one line
+    on stderr, not an exception (the parser's included: no SystemExit)."""
     with _stop_signals():
         try:
             try:
