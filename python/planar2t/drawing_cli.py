@@ -2,7 +2,8 @@
 forward kinematics of two slider positions), the workspace and the pose's indices beside it.
 
 A pose outside the workspace is drawn with its violated constraints in red and listed (exit 0);
-sliders that cannot be assembled exit 3; a bad file name or number exits 2.
+sliders that cannot be assembled exit 3; a bad number, or a file that cannot be written (checked
+before drawing, the line names it), exits 2.
 """
 
 from __future__ import annotations
@@ -12,6 +13,10 @@ import math
 from typing import Any
 
 from ._mpl import FIGURE_FORMATS, figure_format
+from ._output import check_writable, writing
+
+#: The resolutions a PNG is drawn at: beyond 1200 dpi the figure's pixels take gigabytes.
+DPI = (10, 1200)
 
 
 def cmd_draw(args: argparse.Namespace) -> int:
@@ -19,13 +24,18 @@ def cmd_draw(args: argparse.Namespace) -> int:
     from .kinematics import fk
     from .pose_drawing import pose_figure, pose_values
 
-    figure_format(args.out)  # refuse a bad name before drawing
+    if not DPI[0] <= args.dpi <= DPI[1]:
+        raise ValueError(f"--dpi = {args.dpi}: must be in [{DPI[0]}, {DPI[1]}]")
+    check_writable(args.out, "--out")  # refuse a bad name before drawing
+    figure_format(args.out)
     d = _design(args)
     x, y = args.x, args.y
     if args.joints:
         p = fk(d, x, y, check_limits=False)
         x, y = p.x_P, p.y_P
-    pose_figure(d, x, y, beside=not args.alone).savefig(args.out, dpi=args.dpi)
+    fig = pose_figure(d, x, y, beside=not args.alone)
+    with writing(args.out):
+        fig.savefig(args.out, dpi=args.dpi)
     v = pose_values(d, x, y)
     v["file"] = str(args.out)
 
@@ -52,7 +62,8 @@ def add_draw_command(subparsers: Any) -> None:
     p.add_argument("--out", required=True, metavar="FILE",
                    help=f"the figure ({', '.join('.' + f for f in FIGURE_FORMATS)})")
     p.add_argument("--alone", action="store_true", help="without the workspace panel")
-    p.add_argument("--dpi", type=int, default=120, help="resolution of a PNG (default 120)")
+    p.add_argument("--dpi", type=int, default=120,
+                   help=f"resolution of a PNG, {DPI[0]} to {DPI[1]} (default 120)")
     p.add_argument("--design", metavar="FILE.toml", help="design file (default: the prototype)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=cmd_draw)
