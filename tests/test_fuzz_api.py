@@ -200,7 +200,8 @@ FAMILY = [family.dimension(t) for t in family.topologies("fig3")]
 
 
 @examples(3000)
-@given(st.sampled_from(range(len(FAMILY))), st.one_of(number, argument), st.one_of(st.floats(-150, 150), number))
+@given(st.sampled_from(range(len(FAMILY))), st.one_of(number, argument),
+       st.one_of(st.floats(-150, 150), number))
 def test_general_engine(k: int, x: Any, y: Any) -> None:
     m = FAMILY[k]
     outcome(lambda: mech.ik(m, x, y))

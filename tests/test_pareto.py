@@ -64,3 +64,18 @@ def test_figure_marks_the_reference(tmp_path, k) -> None:
     assert labels.count("paper prototype") == k * (k - 1) // 2
     fig.savefig(tmp_path / "p.png")
     assert (tmp_path / "p.png").stat().st_size > 5000
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(513, 1600), st.integers(2, 3), st.integers(0, 2**32 - 1))
+def test_front_across_blocks_equals_the_definition(n, k, seed) -> None:
+    # More rows than one block of the sweep, with many ties, against the O(n²) definition.
+    rng = np.random.default_rng(seed)
+    f = rng.integers(0, 8, (n, k)).astype(float)
+    f[rng.integers(0, n, 5), 0] = np.nan
+    ok = np.isfinite(f).all(axis=1)
+    g = f[ok]
+    want = np.zeros(n, dtype=bool)
+    want[ok] = ~np.any(np.all(g[None] <= g[:, None], axis=2) & np.any(g[None] < g[:, None], axis=2), axis=1)
+    table = {f"o{i}": f[:, i] for i in range(k)}
+    assert (pareto_front(table, {f"o{i}": "min" for i in range(k)}) == want).all()

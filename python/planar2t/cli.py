@@ -19,6 +19,7 @@ import argparse
 import contextlib
 import math
 import os
+import re
 import signal
 import sys
 import threading
@@ -357,12 +358,20 @@ EXIT_CODES: tuple[tuple[str, str], ...] = (
     ("5", "a hardware or communication fault"),
     ("130, 143, 129", "Ctrl-C (SIGINT), SIGTERM, SIGHUP: 128 + the signal's number"),
     ("141", "stdout closed (| head -1): quiet"),
+    ("70", "an internal error (a bug in planar2t: please report the line)"),
 )
 
 
 class _Parser(argparse.ArgumentParser):
     """argparse with the CLI's one-line failure (its usage stays under ``--help``), and a help
-    that lets a closed stdout through to :func:`main` (argparse would swallow it and exit 0)."""
+    that lets a closed stdout through to :func:`main` (argparse would swallow it and exit 0).
+    Negative numbers in any float spelling (``-1e-05``, ``-inf``) are values, not options."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        # argparse's own pattern knows only -1 and -1.5; none of the options looks like a number.
+        self._negative_number_matcher = re.compile(
+            r"^-(?:\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?|inf(?:inity)?|nan)$", re.IGNORECASE)
 
     def print_help(self, file: SupportsWrite[str] | None = None) -> None:
         (file or sys.stdout).write(self.format_help())
@@ -464,20 +473,29 @@ def _interrupted(e: KeyboardInterrupt, note: str = "") -> int:
     return 128 + signum
 
 
+#: The stop signals received during the current command, in order.
+_received: list[int] = []
+
+
 def _raise_interrupted(signum: int, frame: object) -> None:
+    # Recorded as well as raised: Python drops an exception raised where it cannot propagate
+    # (a finaliser, a callback), and the command must not then end as if nothing happened.
+    _received.append(signum)
     raise Interrupted(signum)
 
 
 @contextlib.contextmanager
 def _stop_signals() -> Iterator[None]:
-    """SIGTERM and SIGHUP stop a command as Ctrl-C does (SIGINT keeps Python's own handler); a
-    signal the caller ignores (``nohup``) or handles outside Python stays so."""
+    """SIGINT, SIGTERM and SIGHUP stop a command as Ctrl-C does; a signal the caller ignores
+    (``nohup``) or handles outside Python stays so."""
+    _received.clear()
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     old = {}
     for sig in STOP_SIGNALS:
-        if sig != signal.SIGINT and signal.getsignal(sig) not in (signal.SIG_IGN, None):
+        now = signal.getsignal(sig)
+        if now is signal.default_int_handler or (sig != signal.SIGINT and now not in (signal.SIG_IGN, None)):
             old[sig] = signal.signal(sig, _raise_interrupted)
     try:
         yield
@@ -509,6 +527,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 sys.stdout.flush()
                 return 0 if e.code is None else e.code if isinstance(e.code, int) else 2
             rc = int(args.func(args))
+            if _received and rc != 128 + _received[0]:  # a stop whose exception was dropped
+                raise Interrupted(_received[0])
             sys.stdout.flush()  # here, where a closed pipe can still be answered
             return rc
         except BrokenPipeError:
@@ -533,6 +553,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (ValueError, TypeError) as e:
             print(f"planar2t: error: {e}", file=sys.stderr)
             return 2
+        except Exception as e:  # a bug: still one line, and its own status
+            return _internal(e)
+        except BaseException as e:
+            if type(e).__name__ != "PanicException":  # SystemExit and the like pass
+                raise
+            return _internal(e)
+
+
+def _internal(e: BaseException) -> int:
+    print(f"planar2t: internal error: {type(e).__name__}: {e} (a bug in planar2t; please report "
+          "this line and the command)", file=sys.stderr)
+    return 70
 
 
 if __name__ == "__main__":

@@ -116,7 +116,7 @@ class _Session:
 
 
 def _design(args: argparse.Namespace) -> Design:
-    return load_design(args.design) if getattr(args, "design", None) else Design.paper()
+    return load_design(args.design) if getattr(args, "design", None) is not None else Design.paper()
 
 
 @contextlib.contextmanager

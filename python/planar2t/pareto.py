@@ -35,6 +35,15 @@ def _objective_matrix(table: Mapping[str, np.ndarray], senses: Mapping[str, str]
     return np.column_stack(cols)
 
 
+def _dominated(a: npt.NDArray[np.float64], by: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+    """Which rows of ``a`` some row of ``by`` dominates (≤ everywhere, < somewhere)."""
+    if len(by) == 0 or len(a) == 0:
+        return np.zeros(len(a), dtype=bool)
+    le = np.all(by[None, :, :] <= a[:, None, :], axis=2)
+    lt = np.any(by[None, :, :] < a[:, None, :], axis=2)
+    return np.any(le & lt, axis=1)
+
+
 def pareto_front(table: Mapping[str, np.ndarray], senses: Mapping[str, Sense]) -> npt.NDArray[np.bool_]:
     """A boolean mask of the non-dominated rows: no other row is at least as good on every
     objective and strictly better on one. Equal rows do not dominate each other.
@@ -44,14 +53,23 @@ def pareto_front(table: Mapping[str, np.ndarray], senses: Mapping[str, Sense]) -
     [True, True, False, True]
     """
     f = _objective_matrix(table, senses)
-    finite = np.isfinite(f).all(axis=1)
-    idx = np.flatnonzero(finite)
-    g = f[idx]
+    idx = np.flatnonzero(np.isfinite(f).all(axis=1))
+    # A dominating row comes first in lexicographic order, and whatever dominates a row, some
+    # row of the front does (dominance is transitive). So rows are taken in that order, a block
+    # at a time, and compared with the front found so far and with their own block only: the
+    # work is n·(front + block), not n², however large the sweep.
+    idx = idx[np.lexsort(f[idx].T[::-1])]
     front = np.zeros(len(f), dtype=bool)
-    for s in range(0, len(g), _BLOCK):
-        a = g[s : s + _BLOCK, None, :]
-        dominated = np.any(np.all(g[None, :, :] <= a, axis=2) & np.any(g[None, :, :] < a, axis=2), axis=1)
-        front[idx[s : s + _BLOCK]] = ~dominated
+    kept = np.empty((0, f.shape[1]))
+    for s in range(0, len(idx), _BLOCK):
+        rows = idx[s : s + _BLOCK]
+        # Against the front first: it dismisses most rows, so the block's own comparison is
+        # between the few that remain.
+        rows = rows[~_dominated(f[rows], kept)]
+        a = f[rows]
+        keep = ~_dominated(a, a)
+        front[rows[keep]] = True
+        kept = np.concatenate([kept, a[keep]])
     return front
 
 

@@ -213,4 +213,13 @@ mod tests {
         d.theta1_range = [1.0, 0.5];
         assert!(d.validate().unwrap_err().to_string().contains("theta1_range"));
     }
+
+    #[test]
+    fn lengths_are_bounded_and_named_with_short_numbers() {
+        let e = Design::with_lengths(1e-300, 100.0, 22.5, 100.0, 22.5, -22.5, 4.0, [0, 1]).unwrap_err();
+        assert_eq!(e.to_string(), "L1 = 1e-300: must be between 1e-6 and 1e9 mm");
+        let e = Design::with_lengths(195.0, 1e200, 22.5, 1e200, 22.5, -22.5, 4.0, [0, 1]).unwrap_err();
+        assert!(e.to_string().starts_with("L2 = 1e200: "), "{e}");
+        assert!(Design::with_lengths(195.0, 100.0, 22.5, 100.0, 22.5, -2e9, 4.0, [0, 1]).is_err());
+    }
 }

@@ -4,7 +4,7 @@
 //! 22.5, 23.5, …, 172.5 (anchor 0.5) and y_P on integers (ERRATA, grid of the global indices).
 
 use crate::design::fmt_range;
-use crate::error::{coordinate, finite, num, Error, Result};
+use crate::error::{coordinate, finite, num, sci, Error, Result};
 
 /// The largest grid a map call accepts (nodes).
 pub const MAX_MAP_NODES: u64 = 200_000_000;
@@ -115,20 +115,30 @@ fn axis(name: &str, r: [f64; 2], step: f64, anchor: f64) -> Result<(i64, usize)>
     if r[0] > r[1] {
         return Err(Error::invalid(name, shown, "must be ordered (low <= high)"));
     }
+    let too_many = |n: f64| {
+        let rule = format!(
+            "has {} nodes of step {} mm; at most {} per axis: use a coarser step",
+            num(n),
+            num(step),
+            sci(MAX_AXIS_NODES as f64)
+        );
+        Error::invalid(name, &shown, rule)
+    };
+    let span = (r[1] - r[0]) / step;
+    if !(span < MAX_AXIS_NODES as f64) {
+        return Err(too_many(span.floor() + 1.0));
+    }
     let k0 = ((r[0] - anchor) / step - 1e-9).ceil();
     let k1 = ((r[1] - anchor) / step + 1e-9).floor();
     // Node k sits at anchor + k·step; beyond 2^53 steps from the anchor k is no longer exact.
     if !(k0.abs().max(k1.abs()) <= 1e15) {
-        return Err(Error::invalid(
-            name,
-            shown,
-            format!(
-                "lies {} steps of {} mm from the anchor {}; the nodes must lie within 1e15 steps of it                  (an anchor near the range)",
-                num(k0.abs().max(k1.abs())),
-                num(step),
-                num(anchor)
-            ),
-        ));
+        let rule = format!(
+            "lies {} steps of {} mm from the anchor {}; the nodes must lie within 1e15 steps of it: an anchor near the range",
+            num(k0.abs().max(k1.abs())),
+            num(step),
+            num(anchor)
+        );
+        return Err(Error::invalid(name, shown, rule));
     }
     let n = k1 - k0 + 1.0;
     if !(n >= 1.0) {
@@ -139,16 +149,7 @@ fn axis(name: &str, r: [f64; 2], step: f64, anchor: f64) -> Result<(i64, usize)>
         ));
     }
     if n > MAX_AXIS_NODES as f64 {
-        return Err(Error::invalid(
-            name,
-            shown,
-            format!(
-                "has {} nodes of step {} mm; at most {} per axis: use a coarser step",
-                num(n),
-                num(step),
-                num(MAX_AXIS_NODES as f64)
-            ),
-        ));
+        return Err(too_many(n));
     }
     Ok((k0 as i64, n as usize))
 }

@@ -320,4 +320,19 @@ mod tests {
         assert!((e.leci - e.ler[0].max(e.ler[1])).abs() < 1e-12);
         assert!((e.leci - 1.00262).abs() < 5e-6, "{}", e.leci);
     }
+
+    #[test]
+    fn the_condition_index_is_scale_free_and_never_nan() {
+        let m = DMatrix::from_row_slice(2, 2, &[3.0, 1.0, 1.0, 2.0]);
+        for norm in [Norm::Spectral, Norm::Frobenius] {
+            let k = condition_index(&m, norm);
+            for s in [1e-300, 1e-150, 1e150, 1e300] {
+                let ks = condition_index(&(&m * s), norm);
+                assert!((ks - k).abs() <= 1e-12 * k, "{norm:?} at scale {s}: {ks} vs {k}");
+            }
+            // diag(1e200, 1) is numerically rank deficient: unbounded, not NaN, not an overflow.
+            assert_eq!(condition_index(&DMatrix::from_diagonal(&nalgebra::dvector![1e200, 1.0]), norm), f64::INFINITY);
+            assert_eq!(condition_index(&DMatrix::zeros(2, 3), norm), f64::INFINITY);
+        }
+    }
 }

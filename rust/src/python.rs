@@ -654,7 +654,7 @@ fn ik(design: &PyDesign, x_P: f64, y_P: f64, check_limits: bool) -> PyResult<IKS
     let (q, reach) = solve_ik(d, x, y);
     let r = if check_limits && reach.is_ok() { check_ik(d, &q) } else { reach };
     if !r.is_ok() {
-        return Err(unreachable(format!("(x_P, y_P) = ({x}, {y})"), r));
+        return Err(unreachable(format!("(x_P, y_P) = ({}, {})", num(x), num(y)), r));
     }
     Ok(IKSolution { x_A5: q.x_a5, x_B5: q.x_b5, theta1: q.theta1, theta2: q.theta2 })
 }
@@ -683,7 +683,7 @@ fn fk(design: &PyDesign, x_A5: f64, x_B5: f64, mode: &str, check_limits: bool) -
     let (q, reach) = solve_fk(d, xa, xb, mode_arg(mode)?);
     let r = limits(d, &q, reach, check_limits);
     if !r.is_ok() {
-        return Err(unreachable(format!("(x_A5, x_B5) = ({xa}, {xb})"), r));
+        return Err(unreachable(format!("(x_A5, x_B5) = ({}, {})", num(xa), num(xb)), r));
     }
     Ok(FKSolution { x_P: q.x_p, y_P: q.y_p, theta1: q.theta1, theta2: q.theta2 })
 }
@@ -710,7 +710,7 @@ fn configuration(d: &Design, x_P: f64, y_P: f64) -> PyResult<Configuration> {
     let (x, y) = point(x_P, y_P)?;
     let (q, reach) = solve_ik(d, x, y);
     if !reach.is_ok() {
-        return Err(unreachable(format!("(x_P, y_P) = ({x}, {y})"), reach));
+        return Err(unreachable(format!("(x_P, y_P) = ({}, {})", num(x), num(y)), reach));
     }
     Ok(q)
 }

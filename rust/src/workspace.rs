@@ -931,4 +931,30 @@ mod tests {
         let capped = exact_workspace(&d, Some(95.0)).unwrap();
         assert!((capped.area - 1017.83).abs() < 5e-3, "{}", capped.area);
     }
+
+    #[test]
+    fn a_cancelled_map_or_reduction_is_an_error_not_a_partial_result() {
+        let (d, g) = (Design::paper(), Grid::paper());
+        let cancel = Cancel::new();
+        cancel.cancel();
+        for path in [Path::Rows, Path::Nodes] {
+            assert_eq!(global_indices(&d, &g, Norm::Spectral, path, &cancel), Err(Error::Interrupted));
+            assert_eq!(search(&d, &g, &[0, 4], Norm::Spectral, path, &cancel).map(|_| ()), Err(Error::Interrupted));
+        }
+    }
+
+    #[test]
+    fn an_absurd_node_reduction_is_refused_up_front() {
+        let g = Grid::new([0.0, 195.0], [0.0, 100.0], 1e-5, [0.0, 0.0]).unwrap();
+        let e = global_indices(&Design::paper(), &g, Norm::Spectral, Path::Nodes, &NEVER).unwrap_err();
+        assert!(e.to_string().contains("path=\"rows\""), "{e}");
+    }
+
+    #[test]
+    fn the_exact_area_of_a_kilometre_design_is_quick_and_finite() {
+        // An absolute quadrature tolerance once made this recurse 2^40 times.
+        let d = Design::with_lengths(9.9e8, 9.9e8, 1.5, 9.9e8, 1.5, -1.5, 280.0, [0, 1]).unwrap();
+        let w = exact_workspace(&d, None).unwrap();
+        assert!(w.area.is_finite() && w.area > 0.0);
+    }
 }

@@ -73,7 +73,7 @@ def run(args: argparse.Namespace, out: TextIO | None = None) -> int:
             samples=args.samples,
         )
     except ValueError as e:
-        print(f"planar2t synthesis: error: {e}", file=sys.stderr)
+        print(f"planar2t: error: synthesis: {e}", file=sys.stderr)
         return 2
     if args.json:
         stream.write(to_json(s))

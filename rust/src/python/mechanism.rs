@@ -167,7 +167,8 @@ fn state_tuple(m: &Mechanism, s: &State) -> StateTuple {
 
 fn solved(m: &Mechanism, x: f64, y: f64) -> PyResult<State> {
     let (x, y) = point(x, y)?;
-    ik(m, [x, y], None).map_err(|r| unreachable(format!("(x_P, y_P) = ({x}, {y})"), r))
+    ik(m, [x, y], None)
+        .map_err(|r| unreachable(format!("(x_P, y_P) = ({}, {})", crate::error::num(x), crate::error::num(y)), r))
 }
 
 /// Inverse kinematics on the working branches: (joints of A, joints of B, reason). Raises
