@@ -64,3 +64,27 @@ def test_absurd_reductions_are_refused_up_front() -> None:
         p2t.global_indices(d, p2t.Grid((0, 195), (0, 100), 1e-5), path="nodes")
     # The same grid by rows is one evaluation per row: accepted.
     assert p2t.global_indices(d, p2t.Grid((0, 195), (0, 100), 1e-5)).poses > 0
+
+
+def test_ctrl_c_in_a_long_cli_computation_is_130_and_one_line() -> None:
+    # The case: a map of 1.2e8 nodes; Ctrl-C once the command has started.
+    import signal
+    import time
+
+    launch = ("import signal, sys\n"
+              "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+              "from planar2t.cli import main\n"
+              "print('ready', file=sys.stderr, flush=True)\n"
+              "sys.exit(main(sys.argv[1:]))\n")
+    proc = subprocess.Popen([sys.executable, "-c", launch, "workspace", "--step", "0.0128"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stderr is not None and proc.stderr.readline() == "ready\n"  # in main() now
+        time.sleep(0.5)  # where the signal lands, not whether the test passes: any moment is 130
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=300)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert (proc.returncode, err.strip().splitlines()) == (130, ["planar2t: interrupted by SIGINT"])

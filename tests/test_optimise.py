@@ -89,3 +89,17 @@ def test_optimise_runs_on_a_process_pool(tmp_path: Path) -> None:
         a = op.optimise("PP-PP", population=4, generations=1, executor=ex)
     b = op.optimise("PP-PP", population=4, generations=1)
     np.testing.assert_array_equal(a.F, b.F)
+
+
+def test_a_damaged_cache_costs_evaluations_not_records(tmp_path: Path) -> None:
+    # A cut last line (an interrupted write) and records of the wrong shape are skipped; the next
+    # record starts on a line of its own instead of merging into the cut one.
+    from planar2t.optimise import _Cache
+
+    path = tmp_path / "cache.jsonl"
+    path.write_text('{"key": "a", "objectives": {"area": 1.0}}\n["not", "a", "record"]\n{"objectives": {}}\n'
+                    '{"key": "b", "objec', encoding="utf-8")
+    c = _Cache(path)
+    assert c.rows == {"a": {"area": 1.0}}
+    c.add("c", {"area": 3.0})
+    assert _Cache(path).rows == {"a": {"area": 1.0}, "c": {"area": 3.0}}

@@ -23,7 +23,6 @@ mechanism), so that the two engines' codes compare equal on the 2-PPa.
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -36,11 +35,6 @@ from . import _core
 from ._arrays import as_pairs
 from ._core import Design, Grid
 from .errors import UnreachableError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised on Python < 3.11 only
-    import tomli as tomllib
 
 FloatArray = npt.NDArray[np.float64]
 JointType = Literal["P", "R", "Pa"]
@@ -326,17 +320,12 @@ def mechanism_from_mapping(values: Mapping[str, Any], source: str = "mechanism")
 
 
 def load_mechanism(path: str | Path) -> Mechanism:
-    """Reads a mechanism from a TOML file (see :func:`mechanism_to_toml`)."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ValueError(f"mechanism file {str(p)!r}: {e.strerror or e}") from None
-    try:
-        values = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ValueError(f"mechanism file {str(p)!r}: not valid TOML: {e}") from None
-    return mechanism_from_mapping(values, source=f"mechanism file {str(p)!r}")
+    """Reads a mechanism from a TOML file (see :func:`mechanism_to_toml`): a regular file of at
+    most 1 MiB, every failure a ValueError naming the file (as for design files)."""
+    from ._files import read_toml
+
+    values, source = read_toml(path, "mechanism file")
+    return mechanism_from_mapping(values, source=source)
 
 
 def _toml(v: Any) -> str:

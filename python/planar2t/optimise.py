@@ -101,19 +101,28 @@ class _Cache:
     def __init__(self, path: str | Path | None) -> None:
         self.path = Path(path) if path is not None else None
         self.rows: dict[str, dict[str, float]] = {}
+        #: The file ends inside a record (an interrupted write): the next one starts a new line.
+        self._cut = False
         if self.path is not None and self.path.exists():
-            for line in self.path.read_text(encoding="utf-8").splitlines():
+            text = self.path.read_text(encoding="utf-8", errors="replace")
+            self._cut = bool(text) and not text.endswith("\n")
+            for line in text.splitlines():
+                # A record that does not parse is only a lost cache entry: it is evaluated again.
                 try:
                     rec = json.loads(line)
                 except json.JSONDecodeError:
-                    continue  # a line cut short by an interruption
-                self.rows[rec["key"]] = rec["objectives"]
+                    continue
+                if isinstance(rec, dict) and isinstance(rec.get("key"), str) and isinstance(
+                        rec.get("objectives"), dict):
+                    self.rows[rec["key"]] = rec["objectives"]
 
     def add(self, key: str, objectives: dict[str, float]) -> None:
         self.rows[key] = objectives
         if self.path is not None:
             with self.path.open("a", encoding="utf-8") as f:
-                f.write(json.dumps({"key": key, "objectives": objectives}) + "\n")
+                record = json.dumps({"key": key, "objectives": objectives})
+                f.write(("\n" if self._cut else "") + record + "\n")
+            self._cut = False
 
 
 @dataclass(frozen=True)

@@ -799,7 +799,12 @@ fn lci_closed_form(L2: f64, L4: f64, y_P: f64) -> PyResult<f64> {
     if !(y != 0.0 && y.abs() < L2.min(L4)) {
         return Err(Error::invalid("y_P", y, "must satisfy 0 < |y_P| < min(L2, L4)").into());
     }
-    Ok(lci_eq24(L2, L4, y))
+    let v = lci_eq24(L2, L4, y);
+    if !v.is_finite() {
+        // Only where y_P is so close to 0 (the singularity) that LCI ~ 1/|y_P| overflows.
+        return Err(Error::invalid("y_P", y, "is too close to the singularity at y_P = 0: LCI overflows").into());
+    }
+    Ok(v)
 }
 
 /// The error Jacobian J_E of eq. 38 (2×7) at a point.
