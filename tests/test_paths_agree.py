@@ -174,6 +174,22 @@ def test_the_issues_touching_capsules_agree():
     assert p2t.global_indices(d, g).poses == p2t.global_indices(d, g, path="nodes").poses == r.poses
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.floats(1e-3, 1.0), st.floats(0.02, 0.5), st.floats(0.0, 1.0), st.booleans())
+def test_tiny_designs_agree_node_for_node(scale, step, anchor, coplanar):
+    # Issue 13: Design(L1=60, L2=L3=L4=L5=0.01, L6=-0.01) on a 0.2 step lost base_collision on
+    # 211 nodes of the rows path; designs of millimetre fractions, on grids far coarser than them.
+    d = p2t.Design(L1=60 * scale, L2=scale, L3=scale, L4=scale, L5=scale, L6=-scale,
+                   rod_diameter=scale / 10, limb_planes=(0, 0 if coplanar else 1))
+    g = p2t.design_grid(d, step=step * scale, x_anchor=anchor)
+    r, n = p2t.workspace(d, g, path="rows"), p2t.workspace(d, g, path="nodes")
+    assert np.array_equal(r.reason, n.reason)
+    issue = p2t.Design(L1=60, L2=0.01, L3=0.01, L4=0.01, L5=0.01, L6=-0.01)
+    g = p2t.design_grid(issue, step=0.2)
+    assert np.array_equal(p2t.workspace(issue, g, path="rows").reason,
+                          p2t.workspace(issue, g, path="nodes").reason)
+
+
 def _run(code: str, **env: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
                           env={**os.environ, **env}, timeout=300)
