@@ -64,11 +64,21 @@ __all__ = [
     "MECHANISM_SINGULARITY_MARGIN",
     "MECHANISM_REASON_BITS",
     "MECHANISM_LIMIT_TOLERANCE",
+    "jacobians_batch",
+    "lci_batch",
+    "error_jacobian_batch",
+    "error_indices_batch",
+    "singularity_batch",
+    "rod_clearance_batch",
+    "SINGULARITY_KINDS",
+    "SINGULAR_BIT",
 ]
 
 REASON_BITS: dict[str, int]
 MAP_FIELDS: list[str]
 ERROR_SOURCES: list[str]
+SINGULARITY_KINDS: list[str]
+SINGULAR_BIT: int
 
 @disjoint_base
 class Design:
@@ -211,6 +221,25 @@ def error_indices_at(
 ) -> tuple[float, list[float], list[float], list[float]]: ...
 def error_model(J_XE: Any, J_LES: Any, J_AES: Any = None, norm: str = "spectral") -> dict[str, Any]: ...
 def rod_segments(design: Design, x_P: float, y_P: float) -> _F: ...
+
+# Batch forms of the per-pose functions: (N, 2) points in, the fields then the reason out.
+def jacobians_batch(design: Design, points: Any) -> tuple[_F, _F, _F, _U]:
+    """(J_Q, J_X, J) of shape (N, 2, 2) and the reason (N,); NaN and SINGULAR_BIT at type I."""
+def lci_batch(design: Design, points: Any) -> tuple[_F, _U]:
+    """LCI (N,) and the reason (N,); NaN and SINGULAR_BIT where LCI is infinite."""
+def error_jacobian_batch(design: Design, points: Any) -> tuple[_F, _U]:
+    """J_E (N, 2, 7) and the reason (N,); NaN and SINGULAR_BIT at type II."""
+def error_indices_batch(
+    design: Design, points: Any, norm: str = "spectral"
+) -> tuple[_F, _F, _F, _F, _F, _F, _F, _U]:
+    """LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_Tx/Ty, LER_Ty/Tx (N,) and the reason (N,)."""
+def singularity_batch(
+    design: Design, points: Any, tol: float = 1e-9
+) -> tuple[_F, _F, _F, _F, _F, _U]:
+    """(kind code into SINGULARITY_KINDS, cases mask (bit k: letter 'a' + k), det_JQ, det_JX,
+    margin) (N,) and the reason (N,)."""
+def rod_clearance_batch(design: Design, points: Any) -> tuple[_F, _F, _F, _U]:
+    """distance, eq22 (N,) and rods (N, 2, 3, 2, 2), mm, and the reason (N,)."""
 def interference(design: Design, x_P: float, y_P: float) -> tuple[float, float]: ...
 def workspace_map(
     design: Design,

@@ -6,7 +6,7 @@
 
 #![allow(non_snake_case)]
 
-use crate::batch;
+use crate::batch as columns;
 use crate::cancel::Cancel;
 use crate::constraints::{check, check_ik, eq22_distance, interference_distance, rods};
 use crate::design::Design;
@@ -27,6 +27,7 @@ use pyo3::types::{PyDict, PyTuple};
 
 pyo3::import_exception!(planar2t.errors, UnreachableError);
 
+mod batch;
 mod mechanism;
 
 impl From<Error> for PyErr {
@@ -526,7 +527,7 @@ fn fill_columns<'py>(
     name: &str,
     input: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
-    fill: impl FnOnce(&[f64], batch::Columns<'_>, bool, &Cancel) -> Result<(), usize> + Send,
+    fill: impl FnOnce(&[f64], columns::Columns<'_>, bool, &Cancel) -> Result<(), usize> + Send,
 ) -> PyResult<Columns<'py>> {
     let arr = pairs_array(name, input)?;
     let cols = output_columns(py, arr.len() / 2, out)?;
@@ -546,7 +547,7 @@ fn fill_columns<'py>(
     }
     let reason = r.as_slice_mut().map_err(|_| PyValueError::new_err("out: arrays must be C-contiguous"))?;
     let [a, b, c, e]: [&mut [f64]; 4] = slices.try_into().expect("four columns");
-    let out = batch::Columns { values: [a, b, c, e], reason };
+    let out = columns::Columns { values: [a, b, c, e], reason };
     let parallel = flat.len() / 2 >= PARALLEL_THRESHOLD;
     let res = if parallel {
         interruptible(py, |cancel| fill(flat, out, true, cancel))?
@@ -671,7 +672,7 @@ fn ik_batch<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Columns<'py>> {
     let d = design.inner;
-    fill_columns(py, "points", points, out, move |p, c, par, stop| batch::ik(&d, p, check_limits, c, par, stop))
+    fill_columns(py, "points", points, out, move |p, c, par, stop| columns::ik(&d, p, check_limits, c, par, stop))
 }
 
 /// Forward kinematics (eqs. 17–18) of one slider pair (mm) in assembly mode "up" or "down".
@@ -701,7 +702,7 @@ fn fk_batch<'py>(
 ) -> PyResult<Columns<'py>> {
     let d = design.inner;
     let m = mode_arg(mode)?;
-    fill_columns(py, "joints", joints, out, move |p, c, par, stop| batch::fk(&d, p, m, check_limits, c, par, stop))
+    fill_columns(py, "joints", joints, out, move |p, c, par, stop| columns::fk(&d, p, m, check_limits, c, par, stop))
 }
 
 /// The configuration at a point, without joint limits (a singular or out-of-range pose is
@@ -1264,5 +1265,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(screw_loop_mobility, m)?)?;
     m.add("SCREW_TOL", crate::screw::DEFAULT_TOL)?;
     mechanism::register(m)?;
+    batch::register(m)?;
     Ok(())
 }

@@ -31,6 +31,10 @@ impl Reason {
     /// Forward kinematics: the two circles of eqs. 14–15 do not meet, or eq. 17's denominator
     /// vanishes (x_B5 = x_A5 + L3 + L5 + 2 L6, a type-II singularity).
     pub const NO_ASSEMBLY: Reason = Reason(1 << 9);
+    /// Batch forms of the per-pose quantities: the pose is reachable but singular, so the
+    /// quantity is undefined there (J at type I, J_E and the indices at type II). Not a
+    /// constraint of Sec. IV-B, hence not in [`Reason::ALL`]: no workspace map ever sets it.
+    pub const SINGULAR: Reason = Reason(1 << 10);
 
     /// Every flag with its name, in bit order.
     pub const ALL: [(Reason, &'static str); 10] = [
@@ -58,13 +62,18 @@ impl Reason {
 
     /// The names of the set bits.
     pub fn names(self) -> Vec<&'static str> {
-        Reason::ALL.iter().filter(|(r, _)| self.contains(*r)).map(|(_, n)| *n).collect()
+        Reason::named().filter(|(r, _)| self.contains(*r)).map(|(_, n)| *n).collect()
+    }
+
+    /// The constraints of [`Reason::ALL`], then [`Reason::SINGULAR`].
+    fn named() -> impl Iterator<Item = &'static (Reason, &'static str)> {
+        Reason::ALL.iter().chain(std::iter::once(&(Reason::SINGULAR, "singular")))
     }
 
     /// A human-readable list of the violated constraints.
     pub fn describe(self) -> String {
         let descriptions: Vec<&str> =
-            Reason::ALL.iter().filter(|(r, _)| self.contains(*r)).map(|(r, _)| r.sentence()).collect();
+            Reason::named().filter(|(r, _)| self.contains(*r)).map(|(r, _)| r.sentence()).collect();
         descriptions.join("; ")
     }
 
@@ -80,6 +89,7 @@ impl Reason {
             Reason::ORDER => "platform not between the sliders (x_A5 < x_P < x_B5 fails)",
             Reason::INTERFERENCE => "rods interfere (distance < rod diameter)",
             Reason::NO_ASSEMBLY => "no assembly (the limbs' circles do not meet)",
+            Reason::SINGULAR => "the pose is singular (the quantity is undefined there)",
             _ => "unknown constraint",
         }
     }
@@ -108,5 +118,7 @@ mod tests {
         assert_eq!(r.names(), vec!["stroke_A", "interference"]);
         assert!(r.describe().contains("x_A5"));
         assert!(Reason::OK.is_ok());
+        assert_eq!((Reason::SINGULAR | Reason::REACH_A).names(), vec!["reach_A", "singular"]);
+        assert!(Reason::SINGULAR.describe().contains("singular"));
     }
 }
