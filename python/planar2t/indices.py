@@ -13,7 +13,11 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._arrays import as_pairs
 from ._core import Design
+from .kinematics import _Batch
+
+FloatArray = npt.NDArray[np.float64]
 
 Norm = Literal["spectral", "frobenius"]
 
@@ -83,3 +87,73 @@ def error_model(
 
     aes = None if J_AES is None else mat("J_AES", J_AES)
     return _core.error_model(mat("J_XE", J_XE), mat("J_LES", J_LES), aes, norm)
+
+
+@dataclass(frozen=True)
+class LCIBatch(_Batch):
+    """:func:`lci` of N points, shape (N,); NaN where ``reason != 0`` (a limb cannot reach, or
+    :data:`planar2t.REASON_SINGULAR` where LCI is infinite)."""
+
+    LCI: FloatArray
+    reason: npt.NDArray[np.uint32]
+
+
+@dataclass(frozen=True)
+class ErrorJacobianBatch(_Batch):
+    """:func:`error_jacobian` of N points: ``J_E`` of shape (N, 2, 7) (rows Tx, Ty; columns the
+    sources of eq. 39); NaN where ``reason != 0`` (a limb cannot reach, or
+    :data:`planar2t.REASON_SINGULAR` at a type-II singularity)."""
+
+    J_E: FloatArray
+    reason: npt.NDArray[np.uint32]
+
+
+@dataclass(frozen=True)
+class ErrorIndicesBatch(_Batch):
+    """:func:`error_indices` of N points, each of shape (N,); NaN where ``reason != 0`` (a limb
+    cannot reach, or :data:`planar2t.REASON_SINGULAR` where LECI is infinite). As for
+    :class:`ErrorIndices`, LLECI = LECI and there is no LAECI."""
+
+    LECI: FloatArray
+    LEC_Tx: FloatArray
+    LEC_Ty: FloatArray
+    LEP_Tx: FloatArray
+    LEP_Ty: FloatArray
+    LER_TxTy: FloatArray
+    LER_TyTx: FloatArray
+    reason: npt.NDArray[np.uint32]
+
+    @property
+    def LLECI(self) -> FloatArray:
+        """LLECI, equal to LECI: every error source of the 2-PPa is linear."""
+        return self.LECI
+
+
+def lci_batch(design: Design, points: Any) -> LCIBatch:
+    """:func:`lci` at each row of an (N, 2) array of (x_P, y_P), mm; equal to the scalar call to
+    the bit where that returns. Parallel and GIL-free when large.
+
+    >>> b = lci_batch(Design.paper(), [[97.5, 80.0], [97.5, 0.0], [97.5, 150.0]])
+    >>> b.LCI.round(4).tolist()[0], b.reason.tolist()[1:] == [_core.SINGULAR_BIT, 3]
+    (2.0833, True)
+    """
+    return LCIBatch(*_core.lci_batch(design, as_pairs("points", points)))
+
+
+def error_jacobian_batch(design: Design, points: Any) -> ErrorJacobianBatch:
+    """:func:`error_jacobian` at each row of an (N, 2) array of (x_P, y_P), mm.
+
+    >>> error_jacobian_batch(Design.paper(), [[97.5, 80.0]]).J_E.shape
+    (1, 2, 7)
+    """
+    return ErrorJacobianBatch(*_core.error_jacobian_batch(design, as_pairs("points", points)))
+
+
+def error_indices_batch(design: Design, points: Any, *, norm: Norm = "spectral") -> ErrorIndicesBatch:
+    """:func:`error_indices` at each row of an (N, 2) array of (x_P, y_P), mm.
+
+    >>> b = error_indices_batch(Design.paper(), [[97.5, 80.0]])
+    >>> bool(b.LECI[0] == error_indices(Design.paper(), 97.5, 80.0).LECI)
+    True
+    """
+    return ErrorIndicesBatch(*_core.error_indices_batch(design, as_pairs("points", points), norm))

@@ -177,9 +177,101 @@ def rod_clearance(design: Design, x_P: float, y_P: float) -> RodClearance:
                         design.rod_diameter)
 
 
+@dataclass(frozen=True)
+class JacobiansBatch(_Batch):
+    """:func:`jacobians` of N points: J_Q, J_X, J of shape (N, 2, 2); NaN where ``reason != 0``
+    (a limb cannot reach, or :data:`REASON_SINGULAR` at a type-I singularity, where J is
+    undefined)."""
+
+    J_Q: FloatArray
+    J_X: FloatArray
+    J: FloatArray
+    reason: npt.NDArray[np.uint32]
+
+
+@dataclass(frozen=True)
+class SingularityBatch(_Batch):
+    """:func:`singularity` of N points, arrays of shape (N,). ``kind`` and ``cases`` are strings
+    as in :class:`Singularity` ("" where ``reason != 0``); the numbers are NaN there. A singular
+    pose is a value here, not a failure: ``reason`` holds only the reach bits."""
+
+    kind: npt.NDArray[np.str_]
+    cases: npt.NDArray[np.str_]
+    det_JQ: FloatArray
+    det_JX: FloatArray
+    margin: FloatArray
+    reason: npt.NDArray[np.uint32]
+
+
+@dataclass(frozen=True)
+class RodClearanceBatch(_Batch):
+    """:func:`rod_clearance` of N points (mm): ``distance`` and ``eq22`` of shape (N,), ``rods``
+    of shape (N, 2, 3, 2, 2); NaN where ``reason != 0`` (a limb cannot reach)."""
+
+    distance: FloatArray
+    eq22: FloatArray
+    rods: FloatArray
+    rod_diameter: float
+    reason: npt.NDArray[np.uint32]
+
+    @property
+    def interferes(self) -> npt.NDArray[np.bool_]:
+        """Per point, whether two rods in one plane come closer than the rod diameter (False
+        where ``reason != 0``)."""
+        return np.asarray(self.distance < self.rod_diameter)
+
+
+def jacobians_batch(design: Design, points: Any) -> JacobiansBatch:
+    """:func:`jacobians` at each row of an (N, 2) array of (x_P, y_P), mm; equal to the scalar
+    call to the bit where that returns. Parallel and GIL-free when large; joint limits not applied.
+
+    >>> b = jacobians_batch(Design.paper(), [[97.5, 80.0], [97.5, 100.0]])  # y_P = L2: type I
+    >>> b.J.shape, b.reason.tolist() == [0, REASON_SINGULAR]
+    ((2, 2, 2), True)
+    """
+    return JacobiansBatch(*_core.jacobians_batch(design, as_pairs("points", points)))
+
+
+def singularity_batch(design: Design, points: Any, *, tol: float = 1e-9) -> SingularityBatch:
+    """:func:`singularity` at each row of an (N, 2) array of (x_P, y_P), mm.
+
+    >>> singularity_batch(Design.paper(), [[97.5, 80.0], [97.5, 0.0]]).kind.tolist()
+    ['none', 'type II']
+    """
+    kind, cases, det_jq, det_jx, margin, reason = _core.singularity_batch(
+        design, as_pairs("points", points), tol
+    )
+    ok = reason == 0
+    # The core codes kind and cases as small integers (exact in float64); "" where unreachable.
+    names = np.array([*_core.SINGULARITY_KINDS, ""])
+    kinds = names[np.where(ok, kind, len(names) - 1).astype(np.intp)]
+    masks, rows = np.unique(np.where(ok, cases, 0).astype(np.intp), return_inverse=True)
+    letters = np.array(["".join(c for k, c in enumerate(_CASES) if m >> k & 1) for m in masks])
+    return SingularityBatch(kinds, letters[rows.reshape(-1)], det_jq, det_jx, margin, reason)
+
+
+def rod_clearance_batch(design: Design, points: Any) -> RodClearanceBatch:
+    """:func:`rod_clearance` at each row of an (N, 2) array of (x_P, y_P), mm.
+
+    >>> b = rod_clearance_batch(Design.paper(), [[97.5, 80.0]])
+    >>> b.rods.shape, bool(b.interferes[0])
+    ((1, 2, 3, 2, 2), False)
+    """
+    distance, eq22, rods, reason = _core.rod_clearance_batch(design, as_pairs("points", points))
+    return RodClearanceBatch(distance, eq22, rods, design.rod_diameter, reason)
+
+
+#: The letters of Fig. 9's cases; bit k of the core's cases mask is letter k.
+_CASES = "abcdefghi"
+
+
 def reason_names(code: int) -> list[str]:
     """The constraint names of the bits set in a reason code."""
     return _core.reason_names(int(code))
 
 
 REASON_BITS: dict[str, int] = dict(_core.REASON_BITS)
+
+#: The reason bit of the batch forms of the per-pose functions where the pose is reachable but
+#: the quantity is singular there (not a constraint, so not in :data:`REASON_BITS`).
+REASON_SINGULAR: int = int(_core.SINGULAR_BIT)
