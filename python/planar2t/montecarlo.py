@@ -21,6 +21,7 @@ import numpy.typing as npt
 from . import _core
 from ._arrays import as_pairs
 from ._core import Design
+from .indices import error_jacobian_batch
 from .workspace import workspace
 
 FloatArray = npt.NDArray[np.float64]
@@ -159,12 +160,11 @@ def montecarlo(
     failed = np.zeros(P, dtype=np.int64)
     ok = np.flatnonzero(reason == 0)
     je = np.full((P, 2, 7), np.nan)
-    for k in ok:
-        try:
-            je[k] = _core.error_jacobian_at(design, float(pts[k, 0]), float(pts[k, 1]))
-        except ValueError:  # a type-II singular pose: no first-order prediction there
-            continue
-    ok = ok[np.isfinite(je[ok]).all(axis=(1, 2))]
+    if len(ok):
+        # A type-II singular pose has no first-order prediction: its row is NaN, and it is dropped.
+        batch = error_jacobian_batch(design, pts[ok])
+        je[ok] = batch.J_E
+        ok = ok[batch.ok]
     predicted[ok] = np.sqrt(np.sum((je[ok] * s) ** 2, axis=2))
     rng = np.random.default_rng(seed)
     per_batch = max(1, _BATCH_SAMPLES // n)
