@@ -24,10 +24,11 @@ CHILD = textwrap.dedent("""
         "nodes": lambda: p2t.global_indices(d, p2t.Grid((0, 195), (0, 100), 2e-4), path="nodes"),
         "map": lambda: p2t.workspace(d, p2t.Grid((0, 195), (0, 100), 0.0128)),
         "batch": lambda: [p2t.ik_batch(d, pts, out=out) for _ in range(10**6)],
+        "per_pose": lambda: [p2t.lci_batch(d, pts).ok.all() for _ in range(10**6)],
         "mechanism": lambda: mechanism.global_indices(
             family.dimension(family.topologies("fig3")[1]), p2t.Grid((0, 195), (0, 100), 0.01)),
     }}
-    if "{case}" == "batch":
+    if "{case}" in ("batch", "per_pose"):
         pts = np.column_stack([np.full(2**22, 97.5), np.full(2**22, 80.0)])
         out = p2t.ik_batch(d, pts)
     started = threading.Event()
@@ -48,7 +49,7 @@ CHILD = textwrap.dedent("""
 """)
 
 
-@pytest.mark.parametrize("case", ["nodes", "map", "batch", "mechanism"])
+@pytest.mark.parametrize("case", ["nodes", "map", "batch", "per_pose", "mechanism"])
 def test_ctrl_c_stops_a_long_call(case: str) -> None:
     r = subprocess.run([sys.executable, "-c", CHILD.format(case=case)], capture_output=True,
                        text=True, timeout=300)
