@@ -56,6 +56,8 @@ COLUMNS = (
 )
 #: Columns a log written before they existed may lack (filled with NaN when read).
 _LATER_COLUMNS = ("read_attempts",)
+#: Where the step count sits in a row: written as an integer.
+_STEP = COLUMNS.index("step")
 
 #: Table 3 of the paper (mm), from the module of printed values.
 PAPER_TABLE3: dict[str, dict[str, float]] = table3()
@@ -173,7 +175,9 @@ class _LogWriter:
             raise LogError(self.path, e) from None
 
     def row(self, values: list[float]) -> None:
-        self._write(lambda: self.w.writerow([repr(float(v)) for v in values]))
+        # The step is a count: "3", not "3.0", so that a reader's integer parse takes it.
+        cells = [str(int(v)) if i == _STEP else repr(float(v)) for i, v in enumerate(values)]
+        self._write(lambda: self.w.writerow(cells))
 
     def trailer(self, error: str) -> None:
         self._write(lambda: self.fh.write(f"# aborted: {error}\n"))
