@@ -13,6 +13,8 @@ Units are millimetres and radians throughout.
 
 from __future__ import annotations
 
+import logging
+
 from . import family, mechanism, synthesis
 from ._core import Design, Grid
 from .control import PAPER_GAINS, JointPID, OpenLoop, PIDGains, Trajectory, paper_circle
@@ -69,6 +71,11 @@ from .workspace import (
 )
 
 __version__ = "0.1.0"
+
+# A library is silent unless its user asks: records of "planar2t.*" go nowhere by default (not to
+# logging's last-resort stderr handler); the CLI's -v, or the application's own configuration,
+# shows them.
+logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 __all__ = [
     "PAPER_GAINS",

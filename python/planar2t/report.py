@@ -22,6 +22,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import logging
 import math
 import os
 import sys
@@ -45,24 +46,30 @@ from .kinematics import classify_singularity, fk, ik, ik_batch, jacobians
 from .published import printed
 from .reproduce import Y_CAP, Check, circle_statement, is_paper_design, paper_start, reproduce_parts
 
+log = logging.getLogger(__name__)
+
 
 class Progress:
-    """One line per step on a stream (stderr), with its duration; silent when ``quiet``."""
+    """One line per step on a stream (stderr), with its duration; silent when ``quiet``. Each
+    finished step is also one INFO record (``-v``), whatever ``quiet`` says."""
 
     def __init__(self, total: int, quiet: bool = False, stream: TextIO | None = None) -> None:
-        self.total, self.quiet, self.k = total, quiet, 0
+        self.total, self.quiet, self.k, self.what = total, quiet, 0, ""
         self.stream = stream if stream is not None else sys.stderr
         self._t = time.perf_counter()
 
     def step(self, what: str) -> None:
         self.k += 1
+        self.what = what
         self._t = time.perf_counter()
         if not self.quiet:
             print(f"[{self.k}/{self.total}] {what} ...", file=self.stream, flush=True)
 
     def done(self, note: str = "") -> None:
+        dt = time.perf_counter() - self._t
+        log.info("report: [%d/%d] %s: done in %.1f s%s", self.k, self.total, self.what, dt,
+                 f" ({note})" if note else "")
         if not self.quiet:
-            dt = time.perf_counter() - self._t
             print(f"      done in {dt:.1f} s{(' — ' + note) if note else ''}", file=self.stream, flush=True)
 
 
@@ -659,6 +666,7 @@ def _section_or_reason(ctx: Context, label: str, build: Callable[[Context], Sect
     try:
         return build(ctx)
     except ValueError as e:  # UnreachableError included: a pose the design cannot reach
+        log.warning("report: %s cannot be computed for this design: %s", label, e)
         return Section(label[0].upper() + label[1:], build.__name__.removesuffix("_section")).add(
             f"This part cannot be computed for this design: {e}")
 

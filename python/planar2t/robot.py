@@ -21,6 +21,7 @@ dies (killed, unplugged), each servo stops by itself within the period. On any e
 from __future__ import annotations
 
 import contextlib
+import logging
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -35,6 +36,8 @@ from .dynamixel import MX64_2, Bus, ControlTable, DynamixelError, Servo, decode_
 from .errors import UnreachableError
 from .home_store import TOKEN_ADDRESS, TOKEN_SIZE, HomeStore, new_token, robot_key
 from .kinematics import fk, fk_batch, ik, ik_batch, reason_names
+
+log = logging.getLogger(__name__)
 
 if TYPE_CHECKING:
     from typing import Self
@@ -529,6 +532,7 @@ class Robot:
                               f"pose: {', '.join(e.constraints)}") from None
         self._forget_home()
         pulses = self.read_pulses()
+        log.info("homing: declared x_A5 = %g mm, x_B5 = %g mm at counts %d, %d", x_A5, x_B5, *pulses)
         for axis, x in ((0, x_A5), (1, x_B5)):
             self._ref[axis] = (float(x), pulses[axis])
             self.servos[axis].mark_homed()
@@ -566,6 +570,9 @@ class Robot:
         self._ref[axis] = None
         self._last_goal = None
         servo.needs_homing = True
+        name = "AB"[axis]
+        log.info("homing: axis %s towards its %s stop at %g mm/s (at most %.0f s)", name,
+                 "low" if direction < 0 else "high", speed, timeout_s)
         with self.motion(poll_s):
             servo.set_profile(profile, 0)
             start = servo.present_position
@@ -577,14 +584,19 @@ class Robot:
                 pushing = (servo.senses_current
                            and abs(servo.present_current_a) >= current_threshold_a)
                 velocity = abs(servo.present_velocity)
-                moved = abs(servo.present_position - start) > stall_velocity
+                position = servo.present_position  # one read: the log below must not add one
+                moved = abs(position - start) > stall_velocity
                 still = still + 1 if velocity <= stall_velocity and moved else 0
+                log.debug("homing: axis %s at count %d, velocity %d, %s", name, position, velocity,
+                          "pushing" if pushing else "moving")
                 if pushing or still >= stall_polls:
                     break
                 if self.clock() > deadline:
                     servo.goal_position = servo.present_position
                     raise RobotError(f"axis {'AB'[axis]}: no hard stop found within {travel_mm} mm")
             stop = servo.present_position
+            log.info("homing: axis %s stop found at count %d (%s); backing off %g mm", name, stop,
+                     "current" if pushing else "stalled", back_off_mm)
             servo.goal_position = stop - sign * round(back_off_mm * ppm)
             t_back = self.clock() + back_off_mm / speed + 0.2
             while self.clock() < t_back:  # keep talking: the watchdog is armed
@@ -593,6 +605,7 @@ class Robot:
             servo.set_profile(0, 0)
         self._ref[axis] = (stop_mm, stop)
         servo.mark_homed()
+        log.info("homing: axis %s homed: count %d is %g mm", name, stop, stop_mm)
         if all(self.homed):
             self._last_goal = self.joints()
             self._remember_home()

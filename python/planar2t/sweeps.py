@@ -23,6 +23,7 @@ import difflib
 import hashlib
 import itertools
 import json
+import logging
 import math
 import operator
 import os
@@ -39,6 +40,8 @@ from . import _core
 from ._core import Design, Grid
 from ._files import shown
 from .workspace import design_grid
+
+log = logging.getLogger(__name__)
 
 FloatArray = npt.NDArray[np.float64]
 Table = dict[str, np.ndarray]
@@ -717,6 +720,10 @@ def sweep(
         done = {}
     todo = [k for k in range(len(starts)) if k not in done]
     reporter = _Reporter(progress, len(starts), len(starts) - len(todo))
+    log.info("sweep: %d designs in %d batches of %d, %d to compute (%s)%s", n, len(starts),
+             chunksize, len(todo), "in process" if executor is None else type(executor).__name__,
+             f", {len(starts) - len(todo)} resumed from {shown(results_file)}"
+             if len(todo) < len(starts) and results_file is not None else "")
 
     def record(k: int, rows: list[list[float]]) -> None:
         if store is not None:
@@ -724,6 +731,7 @@ def sweep(
         else:
             done[k] = rows
         reporter.step()
+        log.debug("sweep: batch %d done (%d of %d)", k, reporter.done, reporter.total)
 
     def batch(k: int) -> list[Design | None]:
         return items[starts[k] : starts[k] + chunksize]
@@ -757,6 +765,7 @@ def sweep(
                     f.cancel()
     finally:
         reporter.close()
+    log.info("sweep: %d designs evaluated", n)
 
     rows = [row for k in range(len(starts)) for row in done[k]]
     values = np.array(rows, dtype=np.float64).reshape(n, len(objs))

@@ -10,6 +10,7 @@ errors only where repeating the instruction is harmless.
 
 from __future__ import annotations
 
+import logging
 import os
 import re
 import select
@@ -42,6 +43,8 @@ from .errors import (
 )
 from .protocol import BROADCAST_ID, STATUS, Status
 from .stream import StreamParser
+
+log = logging.getLogger(__name__)
 
 HARDWARE_ERROR_STATUS = 70  # address of Hardware Error Status on MX(2.0) and X series
 _STATUS_RETURN_LEVEL = 68
@@ -386,7 +389,11 @@ class Bus:
                 if pkt is None:
                     self._late_until = time.monotonic() + self._settle_for(timeout)
                     if retry_ok:
+                        log.info("%s to ID %d: %s (attempt %d); retrying", name, servo_id,
+                                 "bad CRC" if crc_errors else "no reply", attempts)
                         continue
+                    log.warning("%s to ID %d: %s after %d attempts", name, servo_id,
+                                "bad CRC" if crc_errors else "no reply", attempts)
                     if crc_errors:
                         raise CRCError(servo_id, name, attempts)
                     note = "" if idempotent else (
@@ -395,13 +402,18 @@ class Bus:
                     raise NoStatusError(servo_id, name, timeout, attempts, note)
                 status = proto.status_from_packet(pkt)
                 if status.error == 3 and attempts <= self.retries:
+                    log.info("%s to ID %d: the servo reports a CRC error (attempt %d); retrying",
+                             name, servo_id, attempts)
                     continue  # the servo saw a corrupted packet and executed nothing
                 if not self._latency_checked:
                     self._check_latency(time.monotonic() - start, len(packet), len(pkt.raw))
                 if status.error:
+                    log.warning("%s to ID %d: status error %d", name, servo_id, status.error)
                     raise StatusError(servo_id, status.error, name, status)
                 if status.alert and check_alert and self.raise_on_alert:
-                    raise self._alert(status)
+                    alert = self._alert(status)
+                    log.warning("ID %d: hardware alert: %s", servo_id, alert)
+                    raise alert
                 return status
 
     def _no_reply(self, packet: bytes) -> None:
@@ -572,6 +584,8 @@ class Bus:
                 todo = retry
                 if not todo:
                     break
+                log.info("group read: no valid reply from ID %s (attempt %d)",
+                         ", ".join(str(i) for i, _, _ in todo), attempts)
                 self._late_until = time.monotonic() + self._settle_for(timeout)
         missing = tuple(i for i, _, _ in todo if i not in errors)
         return GroupRead(data, missing, errors, frozenset(alerts), attempts)
