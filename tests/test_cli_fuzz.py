@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -61,4 +62,9 @@ def test_every_command_line_gets_a_documented_code_and_one_line(design_files: li
         assert err.getvalue() == "", (argv, err.getvalue())
     else:
         lines = err.getvalue().splitlines()
-        assert len(lines) == 1 and lines[0].startswith("planar2t: "), (argv, err.getvalue())
+        assert len(lines) == 1, (argv, err.getvalue())
+        options = argv[:argv.index("--")] if "--" in argv else argv  # after "--": arguments
+        if "--json" in options:  # the failure as a JSON object (issue 16), its kind matching the code
+            assert json.loads(lines[0])["error"] == {2: "bad_input", 3: "unreachable"}[rc], argv
+        else:
+            assert lines[0].startswith("planar2t: "), (argv, err.getvalue())

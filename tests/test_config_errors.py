@@ -304,8 +304,10 @@ def test_ctrl_c_during_a_sweep_exits_130_and_the_same_command_resumes(tmp_path, 
         pytest.fail("Ctrl-C escaped the CLI as a KeyboardInterrupt")
     results = tmp_path / "out" / "sweep-partial.jsonl"
     assert rc == 130 and out == ""
-    assert err.splitlines() == [f"planar2t: interrupted; 1 of 3 batches saved in {str(results)!r}: "
-                                "run the same command again to resume"]
+    # --json: the failure is a JSON object (issue 16) with the line's message.
+    assert len(err.splitlines()) == 1 and json.loads(err) == {
+        "error": "interrupted", "message": f"interrupted; 1 of 3 batches saved in {str(results)!r}: "
+        "run the same command again to resume"}
     calls.clear()
     monkeypatch.setattr(sw, "_evaluate_chunk", lambda *a: calls.append(1) or real(*a))
     rc, out, _ = _run(argv, capsys)

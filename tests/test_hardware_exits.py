@@ -267,8 +267,10 @@ def test_a_figure_that_cannot_be_written_after_a_run_loses_none_of_it(
                         "--log", str(log), option, str(figure)))
     out, err = capsys.readouterr()
     assert rc == 2, err
-    assert one_line(err) == (f"planar2t: error: cannot write {option} {figure}: Permission "
-                             "denied; servos stopped, torque off (read back)")
+    # With --json the failure is the JSON object (issue 16), on one line as the text form.
+    assert len(err.splitlines()) == 1, err
+    assert json.loads(err) == {"error": "bad_input", "message": (
+        f"cannot write {option} {figure}: Permission denied; servos stopped, torque off (read back)")}
     assert json.loads(out)["steps"] == 73  # the table was printed ...
     kept = ExperimentResult.from_csv(log)  # ... and the log written, complete
     assert kept.completed and kept.steps == 73

@@ -11,6 +11,10 @@ Exit status (:data:`EXIT_CODES`); every failure is one line on stderr starting w
 - 4 a safety check refused a motion; 5 a hardware or communication fault;
 - 128 + N on signal N: 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP;
 - 141 stdout closed (``| head -1``): nothing more is printed, as a pipeline expects.
+
+With ``--json`` the failure is one JSON object on stderr instead of the line, the exit status the
+same (:func:`planar2t._failure.fail`). ``-v``/``-vv`` before the command log to stderr
+(:mod:`planar2t._logs`), ``-q`` turns off the progress shown on a terminal.
 """
 
 from __future__ import annotations
@@ -26,8 +30,11 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, NoReturn
 
+from . import __version__
 from ._core import Design, Grid
+from ._failure import fail, parameter_of
 from ._json import dumps
+from ._logs import logging_for
 from ._mpl import figure_format
 from ._output import OutputError, check_writable, writing
 from .design import load_design, load_design_settings, settings_to_toml
@@ -65,7 +72,7 @@ def _deg(rad: float) -> str:
 
 def cmd_ik(args: argparse.Namespace) -> int:
     d = _design(args)
-    s = ik(d, args.x, args.y)
+    s = ik(d, args.x, args.y, check_limits=not args.no_limits)
     data = {"x_P": args.x, "y_P": args.y, **s.to_dict(), "LCI": lci(d, args.x, args.y)}
     emit(
         args,
@@ -85,7 +92,7 @@ def cmd_ik(args: argparse.Namespace) -> int:
 
 def cmd_fk(args: argparse.Namespace) -> int:
     d = _design(args)
-    s = fk(d, args.x_A5, args.x_B5, mode=args.mode)
+    s = fk(d, args.x_A5, args.x_B5, mode=args.mode, check_limits=not args.no_limits)
     data = {
         "x_A5": args.x_A5,
         "x_B5": args.x_B5,
@@ -222,13 +229,13 @@ def cmd_indices(args: argparse.Namespace) -> int:
     gi = global_indices(d, g)
     data = gi.to_dict()
     if gi.LCI_range is None:
-        print("planar2t: the grid holds no workspace pose", file=sys.stderr)
-        return 3
+        return fail(args.json, "unreachable", "the grid holds no workspace pose")
     emit(
         args,
         data,
         [
-            ("grid", f"{g.shape[1]} x {g.shape[0]} nodes, step {g.step} mm, y_P <= {args.y_max}"),
+            ("grid", f"{g.shape[1]} x {g.shape[0]} nodes, step {g.step} mm"
+                     + (f", y_P <= {args.y_max} mm" if args.y_max is not None else "")),
             ("poses (SODP)", gi.poses),
             ("GEC(Tx)", gi.GEC["Tx"]),
             ("GEP(Tx)", gi.GEP["Tx"]),
@@ -272,32 +279,28 @@ def cmd_report(args: argparse.Namespace) -> int:
     design = _design(args)
     failure = _open_port_failure(args.port) if args.port is not None else None
     if failure is not None:
-        print(f"planar2t: hardware: {failure}; no motion was commanded", file=sys.stderr)
-        return 5
+        return fail(args.json, "hardware", f"{failure}; no motion was commanded")
     try:
-        r = build_report(args.out, design, port=args.port, quiet=args.quiet,
+        r = build_report(args.out, design, port=args.port, quiet=args.quiet or args.log_quiet,
                          compare=True if args.compare_with_paper else None, force=args.force,
                          design_file=args.design)
     except SafetyError as e:
-        print(f"planar2t: refused: {e}", file=sys.stderr)
-        return 4
+        return fail(args.json, "safety", str(e))
     except (RobotError, DynamixelError) as e:
         # Only what the stop read back (issue 14): the error carries the stop's report when a
         # motion was under way.
         stop = getattr(e, "stop_report", None)
         told = stop.message() if stop is not None else "the servos' state was not read back"
-        print(f"planar2t: hardware: {e}; {told}", file=sys.stderr)
-        return 5
+        return fail(args.json, "hardware", f"{e}; {told}")
     except BrokenPipeError:
         raise  # the progress display's stderr closed: main() is quiet about it
     except OSError as e:
         # A write that names no file (a full disk fails on a flush) is one of the folder's.
         where = e.filename or f"the report in {args.out!r}"
-        print(f"planar2t: error: cannot write {where}: {e.strerror or e}", file=sys.stderr)
-        return 2
+        return fail(args.json, "bad_input", f"cannot write {where}: {e.strerror or e}")
     except KeyboardInterrupt as e:
         started = os.path.isdir(args.out)
-        return _interrupted(e, f"the report in {args.out!r} is incomplete" if started else "")
+        return _interrupted(args.json, e, f"the report in {args.out!r} is incomplete" if started else "")
     summary = {
         "out": str(r.out),
         "index": str(r.out / "index.html"),
@@ -330,20 +333,27 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output")
 
 
+def _no_limits(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--no-limits", action="store_true",
+                   help="ignore the stroke and angle limits (the closed form alone, as "
+                   "check_limits=False in the API)")
+
+
 def _grid_options(p: argparse.ArgumentParser, y_max: float | None) -> None:
     p.add_argument("--step", type=float, default=1.0, help="grid step (mm, default 1)")
     p.add_argument(
         "--x-anchor",
         type=float,
         default=0.5,
-        help="x nodes at anchor + k*step (default 0.5: half-integers, as the paper)",
+        help="x nodes at anchor + k*step (mm, default 0.5: half-integers, as the paper)",
     )
     p.add_argument(
         "--y-max",
         type=lambda s: None if s == "none" else float(s),
         default=y_max,
-        help=f"cap on y_P (mm, or 'none'; default {y_max}"
-        + (": the paper's unstated cap, ERRATA 8)" if y_max else ")"),
+        help="cap on y_P (mm, or 'none'; default "
+        + (f"{y_max:g}: the paper's unstated cap, ERRATA 8)" if y_max is not None
+           else "none: the whole workspace)"),
     )
     p.add_argument("--plot", metavar="FILE", help="also write the figure (PNG, SVG or PDF)")
 
@@ -377,10 +387,17 @@ class _Parser(argparse.ArgumentParser):
         (file or sys.stdout).write(self.format_help())
 
     def error(self, message: str) -> NoReturn:
-        where = self.prog.removeprefix("planar2t").strip()
-        print(f"planar2t: error: {where + ': ' if where else ''}{message} (see `{self.prog} --help`)",
-              file=sys.stderr)
-        raise SystemExit(2)
+        raise UsageError(self.prog, message)
+
+
+class UsageError(Exception):
+    """The command line itself is wrong; :func:`main` reports it as bad input, in the output form
+    (text or ``--json``) the command line asked for."""
+
+    def __init__(self, prog: str, message: str) -> None:
+        where = prog.removeprefix("planar2t").strip()
+        super().__init__(f"{where + ': ' if where else ''}{message} (see `{prog} --help`)")
+        self.parameter = parameter_of(message)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -391,6 +408,13 @@ def build_parser() -> argparse.ArgumentParser:
         + "\n".join(f"  {code:<15} {what}" for code, what in EXIT_CODES),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    parser.add_argument("--version", action="version", version=f"planar2t {__version__}")
+    # Before the command (`planar2t -v home`): their own names, as `report --quiet` is another option.
+    parser.add_argument("-v", "--verbose", dest="log_verbose", action="count", default=0,
+                        help="log to stderr: -v what is done (homing phases, retries, sweeps, "
+                        "report sections), -vv every detail (default: silent)")
+    parser.add_argument("-q", "--quiet", dest="log_quiet", action="store_true",
+                        help="no progress on stderr, only the failure line")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("report", help="reproduce the paper: an HTML/Markdown report folder")
@@ -412,27 +436,33 @@ def build_parser() -> argparse.ArgumentParser:
     add_synthesis_command(sub)
 
     p = sub.add_parser("ik", help="inverse kinematics of a platform point (mm)")
-    p.add_argument("x", type=float, metavar="X")
-    p.add_argument("y", type=float, metavar="Y")
+    p.add_argument("x", type=float, metavar="X", help="x_P of the platform point (mm, model frame)")
+    p.add_argument("y", type=float, metavar="Y", help="y_P of the platform point (mm, model frame)")
+    _no_limits(p)
     _common(p)
     p.set_defaults(func=cmd_ik)
 
     p = sub.add_parser("fk", help="forward kinematics of the two sliders (mm)")
-    p.add_argument("x_A5", type=float, metavar="XA5")
-    p.add_argument("x_B5", type=float, metavar="XB5")
-    p.add_argument("--mode", choices=["up", "down"], default="up", help="assembly mode (default up)")
+    p.add_argument("x_A5", type=float, metavar="XA5", help="slider A5 position x_A5 (mm, model frame)")
+    p.add_argument("x_B5", type=float, metavar="XB5", help="slider B5 position x_B5 (mm, model frame)")
+    p.add_argument("--mode", choices=["up", "down"], default="up",
+                   help="assembly mode (default up; down needs --no-limits: the angle limits "
+                   "refuse it)")
+    _no_limits(p)
     _common(p)
     p.set_defaults(func=cmd_fk)
 
     p = sub.add_parser("singularity", help="singularity class (Fig. 9) and margin at a point")
-    p.add_argument("x", type=float, metavar="X")
-    p.add_argument("y", type=float, metavar="Y")
-    p.add_argument("--tol", type=float, default=1e-9, help="tolerance of the conditions")
+    p.add_argument("x", type=float, metavar="X", help="x_P of the platform point (mm, model frame)")
+    p.add_argument("y", type=float, metavar="Y", help="y_P of the platform point (mm, model frame)")
+    p.add_argument("--tol", type=float, default=1e-9,
+                   help="tolerance of the conditions (dimensionless, default 1e-9)")
     _common(p)
     p.set_defaults(func=cmd_singularity)
 
     p = sub.add_parser("design", help="show or check a design file")
-    p.add_argument("action", choices=["show", "check"])
+    p.add_argument("action", choices=["show", "check"],
+                   help="show: the file's settings; check: validate it and report its workspace")
     p.add_argument("file", nargs="?", metavar="FILE", help="design file (default: --design or the prototype)")
     _common(p)
     p.set_defaults(func=cmd_design)
@@ -465,12 +495,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _interrupted(e: KeyboardInterrupt, note: str = "") -> int:
+def _interrupted(as_json: bool, e: KeyboardInterrupt, note: str = "") -> int:
     """The line and the exit status (128 + the signal's number) of an interruption."""
     signum = e.signum if isinstance(e, Interrupted) else int(signal.SIGINT)
-    print(f"planar2t: interrupted by {signal.Signals(signum).name}{'; ' + note if note else ''}",
-          file=sys.stderr)
-    return 128 + signum
+    return fail(as_json, "interrupted",
+                f"interrupted by {signal.Signals(signum).name}{'; ' + note if note else ''}",
+                code=128 + signum)
 
 
 #: The stop signals received during the current command, in order.
@@ -516,17 +546,28 @@ def _quiet_stdout() -> None:
         os.close(null)
 
 
+def _json_requested(argv: Sequence[str]) -> bool:
+    """``--json`` on the command line (before a ``--``), for a failure before or while it parses."""
+    words = list(argv)
+    return "--json" in (words[:words.index("--")] if "--" in words else words)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs one command and returns its exit status (:data:`EXIT_CODES`): a failure is one line
-    on stderr, not an exception (the parser's included: no SystemExit)."""
+    on stderr (a JSON object with ``--json``), not an exception (the parser's included: no
+    SystemExit)."""
+    words = sys.argv[1:] if argv is None else list(argv)
+    as_json = _json_requested(words)
     with _stop_signals():
         try:
             try:
-                args = build_parser().parse_args(argv)
-            except SystemExit as e:  # --help, or the parser's one-line error
+                args = build_parser().parse_args(words)
+            except SystemExit as e:  # --help or --version
                 sys.stdout.flush()
                 return 0 if e.code is None else e.code if isinstance(e.code, int) else 2
-            rc = int(args.func(args))
+            as_json = bool(getattr(args, "json", as_json))
+            with logging_for(args.log_verbose, quiet=args.log_quiet):
+                rc = int(args.func(args))
             if _received and rc != 128 + _received[0]:  # a stop whose exception was dropped
                 raise Interrupted(_received[0])
             sys.stdout.flush()  # here, where a closed pipe can still be answered
@@ -535,36 +576,32 @@ def main(argv: Sequence[str] | None = None) -> int:
             _quiet_stdout()
             return 141
         except KeyboardInterrupt as e:
-            return _interrupted(e)
+            return _interrupted(as_json, e)
+        except UsageError as e:
+            return fail(as_json, "bad_input", str(e), parameter=e.parameter)
         except UnreachableError as e:
-            print(f"planar2t: unreachable: {e}", file=sys.stderr)
-            return 3
+            return fail(as_json, "unreachable", str(e), constraints=e.constraints)
         except MemoryError as e:  # the core's names the bytes and what to do
             why = str(e) or "out of memory: the computation needs more than this machine has"
-            print(f"planar2t: error: {why}", file=sys.stderr)
-            return 2
+            return fail(as_json, "bad_input", why)
         except OutputError as e:
-            print(f"planar2t: error: {e}", file=sys.stderr)
-            return 2
+            return fail(as_json, "bad_input", str(e))
         except OSError as e:
             where = f"{e.filename}: " if e.filename else ""
-            print(f"planar2t: error: {where}{e.strerror or e}", file=sys.stderr)
-            return 2
+            return fail(as_json, "bad_input", f"{where}{e.strerror or e}")
         except (ValueError, TypeError) as e:
-            print(f"planar2t: error: {e}", file=sys.stderr)
-            return 2
+            return fail(as_json, "bad_input", str(e))
         except Exception as e:  # a bug: still one line, and its own status
-            return _internal(e)
+            return _internal(as_json, e)
         except BaseException as e:
             if type(e).__name__ != "PanicException":  # SystemExit and the like pass
                 raise
-            return _internal(e)
+            return _internal(as_json, e)
 
 
-def _internal(e: BaseException) -> int:
-    print(f"planar2t: internal error: {type(e).__name__}: {e} (a bug in planar2t; please report "
-          "this line and the command)", file=sys.stderr)
-    return 70
+def _internal(as_json: bool, e: BaseException) -> int:
+    return fail(as_json, "internal", f"{type(e).__name__}: {e} (a bug in planar2t; please report "
+                "this line and the command)")
 
 
 if __name__ == "__main__":

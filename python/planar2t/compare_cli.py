@@ -19,13 +19,13 @@ import argparse
 import csv
 import io
 import math
-import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from ._core import Design, Grid
+from ._failure import fail
 from ._json import dumps
 from ._output import OutputError, writing
 from .design import load_design
@@ -333,9 +333,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
             workers=args.workers,
         )
     except OSError as e:  # an OutputError names its file; others are of the folder
-        print(f"planar2t: error: {e}" if isinstance(e, OutputError) else
-              f"planar2t: error: cannot write {args.out!r}: {e.strerror or e}", file=sys.stderr)
-        return 2
+        return fail(args.json, "bad_input", str(e) if isinstance(e, OutputError) else
+                    f"cannot write {args.out!r}: {e.strerror or e}")
     if args.json:
         print(dumps({k: v for k, v in s.items() if k != "rows"}))
         return 0

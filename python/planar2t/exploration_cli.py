@@ -52,7 +52,6 @@ import logging
 import math
 import multiprocessing
 import signal
-import sys
 import threading
 import time
 from collections.abc import Iterator, Mapping, Sequence
@@ -63,6 +62,7 @@ from typing import Any
 import numpy as np
 
 from ._core import Design
+from ._failure import fail
 from ._files import read_toml, shown
 from .design import design_from_mapping
 from .pareto import Sense, pareto_figure, pareto_front
@@ -391,15 +391,11 @@ def run_sweep(args: argparse.Namespace) -> int:
             raise ValueError(f"cannot write {str(e.filename or out)!r}: {e.strerror or e}") from None
     except KeyboardInterrupt:
         saved, total = resume_state(results)
-        if total:
-            print(f"planar2t: interrupted; {saved} of {total} batches saved in {str(results)!r}: "
-                  "run the same command again to resume", file=sys.stderr)
-        else:
-            print("planar2t: interrupted before the sweep began", file=sys.stderr)
-        return 130
+        note = (f"; {saved} of {total} batches saved in {str(results)!r}: run the same command "
+                "again to resume" if total else " before the sweep began")
+        return fail(args.json, "interrupted", f"interrupted{note}", code=130)
     except (ValueError, TypeError) as e:
-        print(f"planar2t: error: {e}", file=sys.stderr)
-        return 2
+        return fail(args.json, "bad_input", str(e))
     senses = config.senses
     feasible = int(np.count_nonzero(table["poses"] > 0))
     summary = {

@@ -39,6 +39,8 @@ from pathlib import Path
 from typing import Any
 
 from ._core import Design
+from ._failure import fail
+from ._logs import end_progress
 from .design import load_design
 from .dynamixel import BAUD_RATES, Bus, DynamixelError
 from .dynamixel.protocol import MAX_ID
@@ -69,6 +71,7 @@ class StdoutClosed(Exception):  # noqa: N818 (a condition, not a failure)
 
 def _print(text: str) -> None:
     """One line of the command's output; flushed, so that a closed stdout shows up here."""
+    end_progress()  # on a terminal, the output must not continue the homing's progress line
     try:
         print(text, flush=True)
     except BrokenPipeError:
@@ -264,6 +267,7 @@ def _one_line(text: object) -> str:
 def _guard(handler: Any) -> Any:
     def run(args: argparse.Namespace) -> int:
         session = _Session()
+        as_json = bool(args.json)
         try:
             _check_options(args)
             with session.catching_signals():
@@ -273,31 +277,26 @@ def _guard(handler: Any) -> Any:
             _silence_stdout()
             return 141
         except SafetyError as e:
-            print(f"planar2t: refused: {_one_line(e)}; {_stop_line(e, session)}", file=sys.stderr)
-            return 4
+            return fail(as_json, "safety", f"{_one_line(e)}; {_stop_line(e, session)}")
         except UnreachableError as e:
-            print(f"planar2t: unreachable: {_one_line(e)}{_stop_tail(e, session)}",
-                  file=sys.stderr)
-            return 3
+            return fail(as_json, "unreachable", f"{_one_line(e)}{_stop_tail(e, session)}",
+                        constraints=e.constraints)
         except (ValueError, TypeError) as e:
-            print(f"planar2t: error: {_one_line(e)}{_stop_tail(e, session)}", file=sys.stderr)
-            return 2
+            return fail(as_json, "bad_input", f"{_one_line(e)}{_stop_tail(e, session)}")
         except (RobotError, DynamixelError, OSError) as e:
-            print(f"planar2t: hardware: {_one_line(e)}; {_stop_line(e, session)}",
-                  file=sys.stderr)
-            return 5
+            return fail(as_json, "hardware", f"{_one_line(e)}; {_stop_line(e, session)}")
         except KeyboardInterrupt as e:
             signum = e.signum if isinstance(e, Interrupted) else signal.SIGINT
-            print(f"planar2t: interrupted by {signal.Signals(signum).name}; "
-                  f"{_stop_line(e, session)}", file=sys.stderr)
-            return 128 + int(signum)
+            return _interrupted(as_json, int(signum), _stop_line(e, session))
         if session.signals:  # it arrived while the final stop ran: report it all the same
-            signum = session.signals[0]
-            print(f"planar2t: interrupted by {signal.Signals(signum).name}; "
-                  f"{_stop_line(None, session)}", file=sys.stderr)
-            return 128 + int(signum)
+            return _interrupted(as_json, session.signals[0], _stop_line(None, session))
         return rc
     return run
+
+
+def _interrupted(as_json: bool, signum: int, stop: str) -> int:
+    return fail(as_json, "interrupted", f"interrupted by {signal.Signals(signum).name}; {stop}",
+                code=128 + signum)
 
 
 def _stop_tail(exc: BaseException, session: _Session) -> str:
@@ -479,8 +478,8 @@ def add_hardware_commands(subparsers: Any) -> None:
     p.set_defaults(func=_guard(cmd_home))
 
     p = subparsers.add_parser("move", help="move the platform to X Y (mm, model frame)")
-    p.add_argument("x", type=float, metavar="X")
-    p.add_argument("y", type=float, metavar="Y")
+    p.add_argument("x", type=float, metavar="X", help="x_P of the goal (mm, model frame)")
+    p.add_argument("y", type=float, metavar="Y", help="y_P of the goal (mm, model frame)")
     p.add_argument("--speed", type=float, default=1.0, help="platform speed, mm/s (default 1)")
     _options(p)
     p.set_defaults(func=_guard(cmd_move))
@@ -505,12 +504,13 @@ def add_hardware_commands(subparsers: Any) -> None:
                    help="servo model: MX-64(2.0), XM430-W350, XL430-W250, XM540-W270, "
                         "XC430-W150 (default MX-64(2.0))")
     p.add_argument("--signs", type=int, nargs=2, default=[1, 1], choices=[-1, 1],
-                   metavar=("SA", "SB"), help="direction of positive pulses, per axis")
+                   metavar=("SA", "SB"),
+                   help="+1/-1: direction of positive pulses along +x, per axis (default 1 1)")
     p.add_argument("--at", type=float, nargs=2, metavar=("XA5", "XB5"),
                    help="carriage positions at power-on, mm (default: the circle's start)")
     p.add_argument("--wire-timing", action="store_true",
                    help="delay replies by wire time, return delay and latency")
     p.add_argument("--latency-ms", type=float, default=0.0,
-                   help="USB latency added to each reply with --wire-timing (ms)")
+                   help="USB latency added to each reply with --wire-timing (ms, default 0)")
     p.add_argument("--design", metavar="FILE.toml", help="design file (default: the paper's prototype)")
     p.set_defaults(func=cmd_emulator)

@@ -24,6 +24,7 @@ import argparse
 import sys
 from typing import Any, TextIO
 
+from .._failure import fail
 from .enumeration import synthesize
 from .paper import compare_with_paper
 from .tables import report, to_csv, to_json
@@ -47,8 +48,8 @@ def add_synthesis_command(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--min-joints", type=int, default=None,
                    help="joints per limb, at least (default: the pattern's DOF)")
     p.add_argument("--limbs", type=int, default=2, help="limbs per mechanism (default 2)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the generic configurations")
-    p.add_argument("--samples", type=int, default=3, help="generic configurations per check")
+    p.add_argument("--seed", type=int, default=0, help="seed of the generic configurations (default 0)")
+    p.add_argument("--samples", type=int, default=3, help="generic configurations per check (default 3)")
     fmt = p.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true", help="JSON: one object per mechanism")
     fmt.add_argument("--csv", action="store_true", help="CSV: one row per mechanism")
@@ -73,8 +74,7 @@ def run(args: argparse.Namespace, out: TextIO | None = None) -> int:
             samples=args.samples,
         )
     except ValueError as e:
-        print(f"planar2t: error: synthesis: {e}", file=sys.stderr)
-        return 2
+        return fail(args.json, "bad_input", f"synthesis: {e}")
     if args.json:
         stream.write(to_json(s))
     elif args.csv:
