@@ -18,7 +18,8 @@ leaves the table printed and the log written); 3 unreachable; 4 refused by a saf
 (nothing moved); 5 hardware or communication fault (a port that cannot be opened, a device that
 vanished, a servo that does not answer); 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP (128 +
 the signal's number); 141 when stdout is closed (``| head -1``): quiet, stdout pointed at
-``/dev/null``. Every failure is one line on stderr starting with ``planar2t: ``. On every way out
+``/dev/null``. Every failure is one line on stderr starting with ``planar2t: `` (with ``--json``
+one JSON object, :func:`planar2t._failure.fail`). On every way out
 the servos are stopped and torque turned off, and the line says what was read back: "torque off
 (read back)", or, when the bus is gone, that the torque state is unknown and the servos' Bus
 Watchdog stops them within its period.
