@@ -30,7 +30,7 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, NoReturn
 
-from . import __version__
+from . import __version__, _stops
 from ._core import Design, Grid
 from ._failure import fail, parameter_of
 from ._json import dumps
@@ -503,14 +503,10 @@ def _interrupted(as_json: bool, e: KeyboardInterrupt, note: str = "") -> int:
                 code=128 + signum)
 
 
-#: The stop signals received during the current command, in order.
-_received: list[int] = []
-
-
 def _raise_interrupted(signum: int, frame: object) -> None:
     # Recorded as well as raised: Python drops an exception raised where it cannot propagate
     # (a finaliser, a callback), and the command must not then end as if nothing happened.
-    _received.append(signum)
+    _stops.received.append(signum)
     raise Interrupted(signum)
 
 
@@ -518,7 +514,7 @@ def _raise_interrupted(signum: int, frame: object) -> None:
 def _stop_signals() -> Iterator[None]:
     """SIGINT, SIGTERM and SIGHUP stop a command as Ctrl-C does; a signal the caller ignores
     (``nohup``) or handles outside Python stays so."""
-    _received.clear()
+    _stops.received.clear()
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -568,8 +564,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             as_json = bool(getattr(args, "json", as_json))
             with logging_for(args.log_verbose, quiet=args.log_quiet):
                 rc = int(args.func(args))
-            if _received and rc != 128 + _received[0]:  # a stop whose exception was dropped
-                raise Interrupted(_received[0])
+            if _stops.received and rc != 128 + _stops.received[0]:  # its exception was dropped
+                _stops.raise_if_received()
             sys.stdout.flush()  # here, where a closed pipe can still be answered
             return rc
         except BrokenPipeError:

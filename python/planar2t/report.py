@@ -34,7 +34,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from . import __version__, report_page
+from . import __version__, _stops, report_page
 from ._core import Design
 from ._json import dumps
 from ._output import writing
@@ -830,6 +830,7 @@ def build_report(
     progress.done(f"{n_ok} printed numbers reproduced")
     sections = []
     for label, build in SECTIONS:
+        _stops.raise_if_received()  # a Ctrl-C whose exception Python dropped stops here
         progress.step(label)
         sections.append(_section_or_reason(ctx, label, build))
         progress.done()

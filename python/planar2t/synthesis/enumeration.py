@@ -27,6 +27,7 @@ from math import comb
 from typing import Any
 
 import numpy as np
+import numpy.random  # noqa: F401 - loaded now: a Ctrl-C inside its lazy import is lost
 
 from .joints import JointQualification, parse_alphabet, qualify_joint
 from .limbs import Limb, analyse_limb, joint_combinations
