@@ -47,7 +47,8 @@ def main() -> None:
                 t = time.perf_counter()
                 old = all_pairs_front(f)
                 assert (old == front).all()
-                print(f"{n:<10} {len(senses):<11} {int(old.sum()):<6} {time.perf_counter() - t:<8.3f} all pairs")
+                took = time.perf_counter() - t
+                print(f"{n:<10} {len(senses):<11} {int(old.sum()):<6} {took:<8.3f} all pairs")
 
 
 if __name__ == "__main__":
