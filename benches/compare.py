@@ -60,7 +60,7 @@ TARGETS: dict[tuple[str, str], tuple[str, float]] = {
     ("rows", "numba"): ("speed", 2.0),
 }
 
-GLOBAL_KEYS = ("GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_Tx/Ty", "GER_Ty/Tx", "mean_LCI", "mean_LECI",
+GLOBAL_KEYS = ("GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_TxTy", "GER_TyTx", "mean_LCI", "mean_LECI",
                "LCI_min", "LCI_max")
 
 
@@ -77,8 +77,8 @@ def planar2t_global(d: planar2t.Design, g: planar2t.Grid, path: str = "rows") ->
     r = planar2t.global_indices(d, g, path=path)  # type: ignore[arg-type]
     return {
         "poses": r.poses,
-        "GEC_Tx": r.GEC["Tx"], "GEC_Ty": r.GEC["Ty"], "GEP_Tx": r.GEP["Tx"], "GEP_Ty": r.GEP["Ty"],
-        "GER_Tx/Ty": r.GER["Tx/Ty"], "GER_Ty/Tx": r.GER["Ty/Tx"],
+        "GEC_Tx": r.GEC_Tx, "GEC_Ty": r.GEC_Ty, "GEP_Tx": r.GEP_Tx, "GEP_Ty": r.GEP_Ty,
+        "GER_TxTy": r.GER_TxTy, "GER_TyTx": r.GER_TyTx,
         "mean_LCI": r.mean_LCI, "mean_LECI": r.mean_LECI,
         "LCI_min": r.LCI_range[0], "LCI_max": r.LCI_range[1],
     }

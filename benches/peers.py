@@ -169,7 +169,7 @@ def numpy_global(p: np.ndarray, x: np.ndarray, y: np.ndarray) -> dict[str, float
 
 
 def _global_dict(n: int, sums: Any, lo: float, hi: float) -> dict[str, float]:
-    keys = ("GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_Tx/Ty", "GER_Ty/Tx", "mean_LCI", "mean_LECI")
+    keys = ("GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_TxTy", "GER_TyTx", "mean_LCI", "mean_LECI")
     out: dict[str, float] = {"poses": n}
     out.update({k: float(s / n) for k, s in zip(keys, sums)})
     out.update({"LCI_min": lo, "LCI_max": hi})

@@ -70,9 +70,11 @@ CASES: dict[str, Case] = {
                       b.LER_TyTx[i]),
     ),
     "singularity": (
-        lambda d, x, y: (lambda s: (s.kind, s.cases, s.det_JQ, s.det_JX, s.margin))(p2t.singularity(d, x, y)),
+        lambda d, x, y: (lambda s: (s.kind, s.cases, s.det_JQ_normalised, s.det_JX_normalised,
+                                    s.margin))(p2t.singularity(d, x, y)),
         p2t.singularity_batch,
-        lambda b, i: (str(b.kind[i]), str(b.cases[i]), b.det_JQ[i], b.det_JX[i], b.margin[i]),
+        lambda b, i: (str(b.kind[i]), str(b.cases[i]), b.det_JQ_normalised[i], b.det_JX_normalised[i],
+                      b.margin[i]),
     ),
     "rod_clearance": (
         lambda d, x, y: (lambda r: (r.distance, r.eq22, r.rods))(p2t.rod_clearance(d, x, y)),

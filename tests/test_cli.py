@@ -69,8 +69,8 @@ def test_design_files(tmp_path: Path) -> None:
 def test_indices_json_reproduces_the_paper() -> None:
     d = json.loads(run("indices", "--json").stdout)
     assert d["poses"] == 1059 and d["LECI_best_y"] == 77.0
-    assert round(d["GEC"]["Tx"], 4) == 1.8565 and round(d["GER"]["Ty/Tx"], 4) == 0.6606
-    assert {"poses", "area_mm2", "GEC", "GEP", "GER", "LECI_best_y"} <= set(d)
+    assert round(d["GEC_Tx"], 4) == 1.8565 and round(d["GER_TyTx"], 4) == 0.6606
+    assert {"poses", "area_mm2", "GEC_Tx", "GEP_Ty", "GER_TxTy", "LECI_best_y"} <= set(d)
 
 
 def test_workspace_json() -> None:

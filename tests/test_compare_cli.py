@@ -24,7 +24,7 @@ def test_compare_writes_the_table_figures_and_mechanisms(tmp_path: Path, capsys)
     # The prototype through the general engine, with the paper's sources: Sec. IV-D's GEC.
     proto = summary["design_paper_sources"]
     assert proto["published"]
-    assert round(proto["GEC"]["Tx"], 4) == 1.8565 and round(proto["GEC"]["Ty"], 4) == 1.1585
+    assert round(proto["GEC_Tx"], 4) == 1.8565 and round(proto["GEC_Ty"], 4) == 1.1585
     md = (out / "compare.md").read_text()
     assert "| PPa-PPa | fig3 |" in md and "Best per index" in md
     m = p2t.load_mechanism(out / "mechanisms" / "PPa-PPa.toml")
@@ -108,18 +108,9 @@ def test_dominance_on_the_five_indices() -> None:
 
     def row(name: str, poses: int, lci: float, gec: float, cond: int) -> FamilyRow:
         gi = MechanismGlobalIndices(
-            poses,
-            float(poses),
-            cond,
-            {"Tx": gec, "Ty": gec},
-            {"Tx": 0.5, "Ty": 0.5},
-            {"Tx/Ty": 1.0, "Ty/Tx": 1.0},
-            lci,
-            lci,
-            (lci, lci),
-            0.5,
-            (0.0, 1.0),
-            (0.0, 1.0),
+            poses=poses, area_mm2=float(poses), GEC_Tx=gec, GEC_Ty=gec, GEP_Tx=0.5, GEP_Ty=0.5,
+            GER_TxTy=1.0, GER_TyTx=1.0, mean_LCI=lci, mean_LECI=lci, LCI_range=(lci, lci),
+            x_range=(0.0, 1.0), y_range=(0.0, 1.0), conditioned=cond, min_margin=0.5,
         )
         return FamilyRow(name, "fig3", None, gi, 100.0)
 

@@ -61,8 +61,8 @@ def _scaled_global_indices(scale: float, leci_shift: float = 0.0) -> Any:
 
     def fake(*args: Any, **kwargs: Any) -> Any:
         g = real(*args, **kwargs)
-        return dataclasses.replace(g, GEC={k: v * scale for k, v in g.GEC.items()},
-                                   GER={k: v * scale for k, v in g.GER.items()},
+        scaled = {k: getattr(g, k) * scale for k in ("GEC_Tx", "GEC_Ty", "GER_TxTy", "GER_TyTx")}
+        return dataclasses.replace(g, **scaled,
                                    LECI_range=(g.LECI_range[0] + leci_shift, g.LECI_range[1]))
     return fake
 

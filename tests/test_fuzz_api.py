@@ -150,7 +150,7 @@ def test_error_model(jxe: np.ndarray, jles: np.ndarray, jaes: np.ndarray | None,
     r = outcome(lambda: p2t.error_model(jxe, jles, jaes, norm=norm))
     if r is not None:
         for key in ("LECI", "LLECI"):
-            assert math.isfinite(r[key]) and r[key] >= 1.0 - 1e-9
+            assert math.isfinite(getattr(r, key)) and getattr(r, key) >= 1.0 - 1e-9
 
 
 points = hnp.arrays(np.float64, st.tuples(st.integers(1, 12), st.just(2)),
@@ -181,7 +181,7 @@ def test_grids_maps_and_reductions(d: p2t.Design, step: Any, y_max: Any, path: A
     except ALLOWED:
         return
     if gi.poses == 0:  # documented: nothing to average (NaN means) or bound (None ranges)
-        assert gi.y_range is None and math.isnan(gi.GEC["Tx"])
+        assert gi.y_range is None and math.isnan(gi.GEC_Tx)
     else:
         finite_scalars(gi)
     if w is not None:

@@ -56,7 +56,8 @@ def test_ik_jacobians_and_error_model_equal_the_closed_forms(d: p2t.Design) -> N
 @pytest.mark.parametrize("d", DESIGNS)
 def test_batch_ik_equals_the_closed_forms(d: p2t.Design) -> None:
     pts = np.array([[x, y] for x in np.linspace(20.0, 200.0, 19) for y in np.linspace(-5.0, 130.0, 28)])
-    act, reason = pm.ik_batch(pm.Mechanism.from_design(d), pts)
+    b = pm.ik_batch(pm.Mechanism.from_design(d), pts)
+    act, reason = b.actuated, b.reason
     oracle = p2t.ik_batch(d, pts)
     ok = (pts[:, 1] != d.L2) & (pts[:, 1] != d.L4)  # the branch boundary, a double root
     np.testing.assert_array_equal(reason[ok], oracle.reason[ok])
@@ -107,11 +108,10 @@ def test_the_published_global_indices_come_out_of_the_general_engine() -> None:
     gi = pm.global_indices(m, p2t.Grid.paper())
     oracle = p2t.global_indices()
     assert gi.poses == oracle.poses == 1059
-    for k in ("Tx", "Ty"):
-        assert gi.GEC[k] == pytest.approx(oracle.GEC[k], rel=1e-9)
-        assert gi.GEP[k] == pytest.approx(oracle.GEP[k], rel=1e-9)
+    for k in ("GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_TxTy", "GER_TyTx"):
+        assert getattr(gi, k) == pytest.approx(getattr(oracle, k), rel=1e-9)
     # Sec. IV-D prints GEC 1.8565 (Tx) and 1.1585 (Ty).
-    assert round(gi.GEC["Tx"], 4) == 1.8565 and round(gi.GEC["Ty"], 4) == 1.1585
+    assert round(gi.GEC_Tx, 4) == 1.8565 and round(gi.GEC_Ty, 4) == 1.1585
 
 
 FIG3 = [m.name for m in fam.topologies("fig3")]

@@ -32,8 +32,8 @@ def _equal(a: dict, b: dict) -> None:
 def test_prototype_row_reproduces_the_published_global_indices() -> None:
     # ERRATA table: GEC/GEP/GER (Tx) 1.856539/0.833624/1.709337, (Ty) 1.158540/0.530466/0.660614.
     t = sw.sweep([p2t.Design.paper()], PAPER_GRID)
-    expected = {"GEC_Tx": 1.856539, "GEP_Tx": 0.833624, "GER_Tx/Ty": 1.709337,
-                "GEC_Ty": 1.158540, "GEP_Ty": 0.530466, "GER_Ty/Tx": 0.660614,
+    expected = {"GEC_Tx": 1.856539, "GEP_Tx": 0.833624, "GER_TxTy": 1.709337,
+                "GEC_Ty": 1.158540, "GEP_Ty": 0.530466, "GER_TyTx": 0.660614,
                 "best_LCI": 2.000067, "worst_LCI": 3.371119, "LECI_best_y": 77.0}
     for k, v in expected.items():
         assert t[k][0] == pytest.approx(v, abs=5e-7), k
@@ -49,7 +49,7 @@ def test_each_row_equals_global_indices_of_that_design() -> None:
         g = p2t.global_indices(d, p2t.design_grid(d, step=1.0, x_anchor=0.5, y_max=95.0))
         assert t["poses"][k] == g.poses
         if g.poses:
-            assert t["GEC_Tx"][k] == g.GEC["Tx"] and t["mean_LCI"][k] == g.mean_LCI
+            assert t["GEC_Tx"][k] == g.GEC_Tx and t["mean_LCI"][k] == g.mean_LCI
             assert t["worst_LCI"][k] == g.LCI_range[1]
 
 
@@ -212,7 +212,7 @@ def test_cli_writes_table_front_and_figure(tmp_path, capsys, method, kind) -> No
     summary = json.loads(capsys.readouterr().out)
     assert summary["designs"] == 12
     assert summary["prototype"]["GEC_Tx"] == pytest.approx(p2t.global_indices(
-        p2t.Design.paper(), p2t.design_grid(p2t.Design.paper(), step=2.0, y_max=95)).GEC["Tx"])
+        p2t.Design.paper(), p2t.design_grid(p2t.Design.paper(), step=2.0, y_max=95)).GEC_Tx)
     table = json.loads((out / "table.json").read_text())
     assert len(table["GEC_Tx"]) == 12
     front = (out / "pareto.csv").read_text().splitlines()

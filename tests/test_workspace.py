@@ -15,14 +15,12 @@ def test_paper_global_indices(paper: p2t.Design) -> None:
     gi = p2t.global_indices(paper, p2t.Grid.paper())
     assert gi.poses == 1059
     assert (gi.y_range, gi.x_range) == ((67.0, 95.0), (54.5, 140.5))
-    published = {
-        ("GEC", "Tx"): 1.8565, ("GEP", "Tx"): 0.8336, ("GER", "Tx/Ty"): 1.7093,
-        ("GEC", "Ty"): 1.1585, ("GEP", "Ty"): 0.5305, ("GER", "Ty/Tx"): 0.6606,
-    }
-    for (index, dof), value in published.items():
-        assert round(getattr(gi, index)[dof], 4) == value, (index, dof)
-    assert gi.GEC["Tx"] == pytest.approx(1.856539, abs=5e-7)
-    assert gi.GER["Ty/Tx"] == pytest.approx(0.660614, abs=5e-7)
+    published = {"GEC_Tx": 1.8565, "GEP_Tx": 0.8336, "GER_TxTy": 1.7093,
+                 "GEC_Ty": 1.1585, "GEP_Ty": 0.5305, "GER_TyTx": 0.6606}
+    for key, value in published.items():
+        assert round(getattr(gi, key), 4) == value, key
+    assert gi.GEC_Tx == pytest.approx(1.856539, abs=5e-7)
+    assert gi.GER_TyTx == pytest.approx(0.660614, abs=5e-7)
     # The best LECI of the workspace poses lies at Y = 77 (LECI 1.00262).
     assert gi.LECI_best_y == 77.0
     assert gi.LECI_range[0] == pytest.approx(1.00262, abs=5e-6)
@@ -38,7 +36,7 @@ def test_rows_and_nodes_paths_agree(paper: p2t.Design, asym: p2t.Design) -> None
             np.testing.assert_allclose(a.maps[k], b.maps[k], rtol=1e-12, equal_nan=True)
         ga, gb = p2t.global_indices(d, g, path="rows"), p2t.global_indices(d, g, path="nodes")
         assert ga.poses == gb.poses == a.poses
-        assert ga.GEC["Tx"] == pytest.approx(gb.GEC["Tx"], rel=1e-12)
+        assert ga.GEC_Tx == pytest.approx(gb.GEC_Tx, rel=1e-12)
 
 
 def test_reduction_equals_the_mean_of_the_maps(asym: p2t.Design) -> None:
@@ -46,9 +44,9 @@ def test_reduction_equals_the_mean_of_the_maps(asym: p2t.Design) -> None:
     w = p2t.workspace(asym, g)
     gi = p2t.global_indices(asym, g)
     m = w.mask
-    assert gi.GEC["Tx"] == pytest.approx(w.maps["LEC_Tx"][m].mean(), rel=1e-12)
-    assert gi.GEP["Ty"] == pytest.approx(w.maps["LEP_Ty"][m].mean(), rel=1e-12)
-    assert gi.GER["Tx/Ty"] == pytest.approx(w.maps["LER_Tx/Ty"][m].mean(), rel=1e-12)
+    assert gi.GEC_Tx == pytest.approx(w.maps["LEC_Tx"][m].mean(), rel=1e-12)
+    assert gi.GEP_Ty == pytest.approx(w.maps["LEP_Ty"][m].mean(), rel=1e-12)
+    assert gi.GER_TxTy == pytest.approx(w.maps["LER_TxTy"][m].mean(), rel=1e-12)
     assert gi.mean_LCI == pytest.approx(w.maps["LCI"][m].mean(), rel=1e-12)
 
 
@@ -98,7 +96,7 @@ def test_workspace_is_symmetric_about_97_5(paper: p2t.Design) -> None:
 def test_local_indices_do_not_depend_on_x(paper: p2t.Design, asym: p2t.Design) -> None:
     for d in (paper, asym):
         w = p2t.workspace(d, p2t.design_grid(d, step=0.5), path="nodes")
-        for name in ("LCI", "LECI", "LEC_Tx", "LEP_Ty", "LER_Tx/Ty", "theta1", "margin"):
+        for name in ("LCI", "LECI", "LEC_Tx", "LEP_Ty", "LER_TxTy", "theta1", "margin"):
             rows = w.maps[name]
             for j in np.nonzero(w.mask.any(axis=1))[0]:
                 r = rows[j][w.mask[j]]
@@ -151,13 +149,13 @@ def test_general_error_model() -> None:
     jxe = rng.normal(size=(2, 2)) + 3 * np.eye(2)
     jles, jaes = rng.normal(size=(2, 4)), rng.normal(size=(2, 3))
     m = p2t.error_model(jxe, jles, jaes)
-    np.testing.assert_allclose(m["J_E"], np.linalg.solve(jxe, np.hstack([jles, jaes])))
-    np.testing.assert_allclose(m["J_AE"], np.linalg.solve(jxe, jaes))
-    assert m["LAECI"] == pytest.approx(np.linalg.cond(m["J_AE"]))
-    assert m["LLECI"] == pytest.approx(np.linalg.cond(m["J_LE"]))
-    np.testing.assert_allclose(m["LEC"], np.linalg.norm(m["J_E"], axis=1))
+    np.testing.assert_allclose(m.J_E, np.linalg.solve(jxe, np.hstack([jles, jaes])))
+    np.testing.assert_allclose(m.J_AE, np.linalg.solve(jxe, jaes))
+    assert m.LAECI == pytest.approx(np.linalg.cond(m.J_AE))
+    assert m.LLECI == pytest.approx(np.linalg.cond(m.J_LE))
+    np.testing.assert_allclose(m.LEC, np.linalg.norm(m.J_E, axis=1))
     only_linear = p2t.error_model(jxe, jles)
-    assert only_linear["LAECI"] is None and only_linear["J_AE"] is None
+    assert only_linear.LAECI is None and only_linear.J_AE is None
     with pytest.raises(ValueError, match="J_XE"):
         p2t.error_model(np.zeros((2, 2)), jles)
     with pytest.raises(ValueError, match="J_LES"):

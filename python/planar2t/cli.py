@@ -42,6 +42,8 @@ from .errors import UnreachableError
 from .hardware_cli import STOP_SIGNALS, Interrupted
 from .indices import lci
 from .kinematics import fk, ik, jacobians, singularity
+from .names import GLOBAL_ERROR_INDICES
+from .names import label as quantity_label
 from .workspace import design_grid, exact_workspace, global_indices, workspace
 
 if TYPE_CHECKING:
@@ -132,8 +134,8 @@ def cmd_singularity(args: argparse.Namespace) -> int:
             ("y_P", args.y),
             ("kind", s.kind),
             ("Fig. 9 cases", s.cases or "-"),
-            ("|det J_Q| / (L2 L4)", s.det_JQ),
-            ("|det J_X| (normalised)", s.det_JX),
+            (quantity_label("det_JQ_normalised"), s.det_JQ_normalised),
+            (quantity_label("det_JX_normalised"), s.det_JX_normalised),
             ("margin", s.margin),
         ],
     )
@@ -237,12 +239,7 @@ def cmd_indices(args: argparse.Namespace) -> int:
             ("grid", f"{g.shape[1]} x {g.shape[0]} nodes, step {g.step} mm"
                      + (f", y_P <= {args.y_max} mm" if args.y_max is not None else "")),
             ("poses (SODP)", gi.poses),
-            ("GEC(Tx)", gi.GEC["Tx"]),
-            ("GEP(Tx)", gi.GEP["Tx"]),
-            ("GER(Tx/Ty)", gi.GER["Tx/Ty"]),
-            ("GEC(Ty)", gi.GEC["Ty"]),
-            ("GEP(Ty)", gi.GEP["Ty"]),
-            ("GER(Ty/Tx)", gi.GER["Ty/Tx"]),
+            *((quantity_label(k), data[k]) for k in GLOBAL_ERROR_INDICES),
             ("mean LCI", gi.mean_LCI),
             ("LCI range", f"{gi.LCI_range[0]:.6f} .. {gi.LCI_range[1]:.6f}"),
             ("best LECI at y_P (mm)", gi.LECI_best_y),

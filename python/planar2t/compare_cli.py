@@ -31,6 +31,8 @@ from ._output import OutputError, writing
 from .design import load_design
 from .family import TOPOLOGY_SETS, FamilyRow, Footprint, analyse, compare, topologies
 from .mechanism import SINGULARITY_MARGIN, Mechanism, global_indices, load_mechanism, mechanism_to_toml
+from .names import GLOBAL_ERROR_INDICES
+from .names import label as quantity_label
 from .plotting_family import INDEX_PANELS, fig_family_indices, fig_family_workspaces, row_value
 from .workspace import design_grid
 
@@ -40,11 +42,7 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("area/footprint", "area_per_footprint", ".3f"),
     ("sing.-free", "conditioned_fraction", ".3f"),
     ("mean LCI", "mean_LCI", ".3f"),
-    ("GEC Tx", "GEC_Tx", ".3f"),
-    ("GEC Ty", "GEC_Ty", ".3f"),
-    ("GEP Tx", "GEP_Tx", ".3f"),
-    ("GEP Ty", "GEP_Ty", ".3f"),
-    ("GER Tx/Ty", "GER_Tx/Ty", ".3f"),
+    *((quantity_label(k), k, ".3f") for k in ("GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_TxTy")),
     ("min margin", "min_margin", ".3f"),
 )
 
@@ -54,8 +52,6 @@ def row_index(row: FamilyRow, key: str) -> float:
     gi = row.indices
     if gi is None or gi.poses == 0:
         return math.nan
-    if key.startswith(("GEP_", "GER_")):
-        return (gi.GEP if key.startswith("GEP_") else gi.GER)[key[4:]]
     if key == "area_mm2":
         return gi.area_mm2
     return row_value(row, key)
@@ -140,10 +136,8 @@ def markdown(
         "## The design through the general engine",
         "",
         "The 2-PPa of the design (the footprint's) as a `Mechanism` with the paper's seven error "
-        f"sources: {prototype['poses']} poses, GEC Tx {prototype['GEC']['Tx']:.4f}, "
-        f"Ty {prototype['GEC']['Ty']:.4f}; GEP Tx {prototype['GEP']['Tx']:.4f}, "
-        f"Ty {prototype['GEP']['Ty']:.4f}; "
-        f"GER Tx/Ty {prototype['GER']['Tx/Ty']:.4f}, Ty/Tx {prototype['GER']['Ty/Tx']:.4f}"
+        f"sources: {prototype['poses']} poses, "
+        + "; ".join(f"{quantity_label(k)} {prototype[k]:.4f}" for k in GLOBAL_ERROR_INDICES)
         + (
             " on the paper's grid (ERRATA); published, Sec. IV-D: 1.8565 / 0.8336 / 1.7093 and "
             "1.1585 / 0.5305 / 0.6606."

@@ -204,11 +204,11 @@ def y_cap() -> Erratum:
         "indices and Fig. 12's largest LCI come out on a 1 mm grid with x_P on half-integers and "
         "y_P ≤ 95 mm.",
         f"stated constraints only: {full.poses} poses up to y = {full.y_range[1]:g}, GEC(Tx) = "
-        f"{full.GEC['Tx']:.4f}, GER(Tx/Ty) = {full.GER['Tx/Ty']:.4f}",
-        f"y_P ≤ 95: {capped.poses} poses, GEC(Tx) = {capped.GEC['Tx']:.4f}, GER(Tx/Ty) = "
-        f"{capped.GER['Tx/Ty']:.4f} (printed {printed('GEC_Tx').text}, {printed('GER_Tx/Ty').text})",
-        _within(capped.GEC["Tx"], "GEC_Tx") and _within(capped.GER["Tx/Ty"], "GER_Tx/Ty")
-        and not _within(full.GEC["Tx"], "GEC_Tx"),
+        f"{full.GEC_Tx:.4f}, GER(Tx/Ty) = {full.GER_TxTy:.4f}",
+        f"y_P ≤ 95: {capped.poses} poses, GEC(Tx) = {capped.GEC_Tx:.4f}, GER(Tx/Ty) = "
+        f"{capped.GER_TxTy:.4f} (printed {printed('GEC_Tx').text}, {printed('GER_TxTy').text})",
+        _within(capped.GEC_Tx, "GEC_Tx") and _within(capped.GER_TxTy, "GER_TxTy")
+        and not _within(full.GEC_Tx, "GEC_Tx"),
     )
 
 

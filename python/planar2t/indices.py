@@ -6,7 +6,7 @@ are taken per DOF row with their squares restored (eqs. 32–34, ERRATA 4–5).
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
@@ -16,6 +16,8 @@ from . import _core
 from ._arrays import as_pairs
 from ._core import Design
 from .kinematics import _Batch
+from .names import deprecated
+from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -39,9 +41,9 @@ def error_jacobian(design: Design, x_P: float, y_P: float) -> npt.NDArray[np.flo
 
 
 @dataclass(frozen=True)
-class ErrorIndices:
-    """The error indices of the 2-PPa at a pose. Its error sources are all linear, so
-    J_E = J_LE, LLECI = LECI, and LAECI is absent (None)."""
+class ErrorIndices(Result):
+    """The error indices of the 2-PPa at a pose (eqs. 31–34), dimensionless. Its error sources
+    are all linear, so J_E = J_LE, LLECI = LECI, and LAECI is absent (None)."""
 
     LECI: float
     LLECI: float
@@ -53,12 +55,6 @@ class ErrorIndices:
     LER_TxTy: float
     LER_TyTx: float
 
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["LER_Tx/Ty"] = d.pop("LER_TxTy")
-        d["LER_Ty/Tx"] = d.pop("LER_TyTx")
-        return d
-
 
 def error_indices(
     design: Design, x_P: float, y_P: float, *, norm: Norm = "spectral"
@@ -68,14 +64,75 @@ def error_indices(
     return ErrorIndices(leci, leci, None, lec[0], lec[1], lep[0], lep[1], ler[0], ler[1])
 
 
+@dataclass(frozen=True)
+class ErrorModel(Result):
+    """The general error model of eqs. 28–31 (see :func:`error_model`).
+
+    Attributes
+    ----------
+    J_E : ndarray, shape (λ, n_L + n_A)
+        The error Jacobian [J_LE J_AE] (eq. 29).
+    J_LE : ndarray, shape (λ, n_L)
+        Its linear part J_XE⁻¹ J_LES (mm/mm).
+    J_AE : ndarray, shape (λ, n_A), or None
+        Its angular part J_XE⁻¹ J_AES (mm/rad); None without angular sources.
+    LECI, LLECI : float
+        The condition indices of J_E and J_LE (eq. 31).
+    LAECI : float or None
+        That of J_AE; None without angular sources.
+    LEC, LEP : ndarray, shape (λ,)
+        The error coefficient and proportion of each DOF row (eqs. 32–33).
+    """
+
+    J_E: npt.NDArray[np.float64]
+    J_LE: npt.NDArray[np.float64]
+    J_AE: npt.NDArray[np.float64] | None
+    LECI: float
+    LLECI: float
+    LAECI: float | None
+    LEC: npt.NDArray[np.float64]
+    LEP: npt.NDArray[np.float64]
+
+    def __getitem__(self, key: str) -> Any:
+        """Deprecated: 0.1 returned a dict; read the attribute instead."""
+        deprecated(f"error_model(...)[{key!r}]", f"error_model(...).{key}")
+        return getattr(self, key)
+
+
 def error_model(
     J_XE: Any, J_LES: Any, J_AES: Any = None, *, norm: Norm = "spectral"
-) -> dict[str, Any]:
+) -> ErrorModel:
     """The general error model of eqs. 28–31 for any mechanism.
 
-    From J_XE (λ×λ), J_LES (λ×n_L) and optionally J_AES (λ×n_A) it returns a dict with J_E,
-    J_LE, J_AE (None without angular sources), LECI, LLECI, LAECI (None without angular
-    sources), LEC and LEP per DOF row.
+    Parameters
+    ----------
+    J_XE : array_like, shape (λ, λ)
+        The platform's Jacobian of the closure (eq. 26).
+    J_LES : array_like, shape (λ, n_L)
+        The linear error sources' Jacobian (mm/mm).
+    J_AES : array_like, shape (λ, n_A), optional
+        The angular error sources' Jacobian (mm/rad).
+    norm : {"spectral", "frobenius"}
+        The norm of the condition indices (the paper's reading is spectral: ERRATA 6).
+
+    Returns
+    -------
+    ErrorModel
+        J_E, J_LE, J_AE, LECI, LLECI, LAECI, LEC and LEP.
+
+    Raises
+    ------
+    ValueError
+        When a matrix is not 2-D, the shapes disagree, J_XE is singular, or J_E is rank
+        deficient (an unbounded index).
+    TypeError
+        When a matrix does not hold real numbers.
+
+    Examples
+    --------
+    >>> m = error_model([[1.0, 0.0], [0.0, 2.0]], [[1.0, 0.0], [0.0, 1.0]])
+    >>> m.J_E.tolist(), m.LAECI is None
+    ([[1.0, 0.0], [0.0, 0.5]], True)
     """
     def mat(name: str, m: Any) -> npt.NDArray[np.float64]:
         a = np.asarray(m)
@@ -86,7 +143,7 @@ def error_model(
         return np.ascontiguousarray(a, dtype=np.float64)
 
     aes = None if J_AES is None else mat("J_AES", J_AES)
-    return _core.error_model(mat("J_XE", J_XE), mat("J_LES", J_LES), aes, norm)
+    return ErrorModel(**_core.error_model(mat("J_XE", J_XE), mat("J_LES", J_LES), aes, norm))
 
 
 @dataclass(frozen=True)

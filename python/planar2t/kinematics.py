@@ -6,7 +6,7 @@ constraint; batch calls return NaN plus a reason code per point (bits of :data:`
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 from typing import Any, Literal, cast
 
 import numpy as np
@@ -15,13 +15,17 @@ import numpy.typing as npt
 from . import _core
 from ._arrays import as_pairs
 from ._core import Design, FKSolution, IKSolution
+from .names import deprecated
+from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
 Mode = Literal["up", "down"]
 
 
-class _Batch:
+class _Batch(Result):
     """What batch results share: a reason code per point (bits of :data:`REASON_BITS`)."""
+
+    __slots__ = ()
 
     reason: npt.NDArray[np.uint32]
 
@@ -54,7 +58,7 @@ class FKBatch(_Batch):
 
 
 @dataclass(frozen=True)
-class Jacobians:
+class Jacobians(Result):
     """J_Q, J_X as printed in eq. 19, and J with [ẋ_A5, ẋ_B5] = J [ẋ_P, ẏ_P] (= −J_Q⁻¹ J_X)."""
 
     J_Q: FloatArray
@@ -62,20 +66,51 @@ class Jacobians:
     J: FloatArray
 
 
+class _Determinants:
+    """0.1's names of the normalised determinants, kept for one release."""
+
+    __slots__ = ()
+    det_JQ_normalised: Any
+    det_JX_normalised: Any
+
+    @property
+    def det_JQ(self) -> Any:
+        """Deprecated: :attr:`det_JQ_normalised` (it is not det J_Q of :func:`jacobians`)."""
+        deprecated("det_JQ", "det_JQ_normalised")
+        return self.det_JQ_normalised
+
+    @property
+    def det_JX(self) -> Any:
+        """Deprecated: :attr:`det_JX_normalised`."""
+        deprecated("det_JX", "det_JX_normalised")
+        return self.det_JX_normalised
+
+
 @dataclass(frozen=True)
-class Singularity:
-    """The class of a pose (Sec. IV-A): ``kind`` is "none", "type I", "type II" or "combined";
-    ``cases`` the letters of Fig. 9 that hold; ``margin`` in [0, 1] is the smallest of |cos θ1|,
-    |cos θ2|, |sin θ1|, |sin θ2| and |η₁ − η₂|/(L2 + L4): 0 at a singularity."""
+class Singularity(_Determinants, Result):
+    """The class of a pose (Sec. IV-A).
+
+    Attributes
+    ----------
+    kind : str
+        "none", "type I", "type II" or "combined".
+    cases : str
+        The letters of Fig. 9 that hold ("" for none).
+    det_JQ_normalised : float
+        |det J_Q| / (L2 L4) = |cos θ1 cos θ2|: 0 at a type-I singularity. The raw
+        det J_Q = η₁ η₂ (mm²) is ``numpy.linalg.det(jacobians(...).J_Q)``.
+    det_JX_normalised : float
+        |y_P (η₁ − η₂)| / (max(L2, L4) (L2 + L4)): 0 at a type-II singularity.
+    margin : float
+        In [0, 1], the smallest of |cos θ1|, |cos θ2|, |sin θ1|, |sin θ2| and
+        |η₁ − η₂|/(L2 + L4): 0 at a singularity.
+    """
 
     kind: str
     cases: str
-    det_JQ: float
-    det_JX: float
+    det_JQ_normalised: float
+    det_JX_normalised: float
     margin: float
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
 
 
 def ik(design: Design, x_P: float, y_P: float, *, check_limits: bool = True) -> IKSolution:
@@ -151,7 +186,7 @@ def classify_singularity(
 
 
 @dataclass(frozen=True)
-class RodClearance:
+class RodClearance(Result):
     """Rod interference at a pose (Sec. IV-B, eqs. 21–22), mm.
 
     ``distance``: the smallest axis distance between a rod of limb A and one of limb B in the same
@@ -190,15 +225,15 @@ class JacobiansBatch(_Batch):
 
 
 @dataclass(frozen=True)
-class SingularityBatch(_Batch):
+class SingularityBatch(_Determinants, _Batch):
     """:func:`singularity` of N points, arrays of shape (N,). ``kind`` and ``cases`` are strings
     as in :class:`Singularity` ("" where ``reason != 0``); the numbers are NaN there. A singular
     pose is a value here, not a failure: ``reason`` holds only the reach bits."""
 
     kind: npt.NDArray[np.str_]
     cases: npt.NDArray[np.str_]
-    det_JQ: FloatArray
-    det_JX: FloatArray
+    det_JQ_normalised: FloatArray
+    det_JX_normalised: FloatArray
     margin: FloatArray
     reason: npt.NDArray[np.uint32]
 
@@ -238,7 +273,7 @@ def singularity_batch(design: Design, points: Any, *, tol: float = 1e-9) -> Sing
     >>> singularity_batch(Design.paper(), [[97.5, 80.0], [97.5, 0.0]]).kind.tolist()
     ['none', 'type II']
     """
-    kind, cases, det_jq, det_jx, margin, reason = _core.singularity_batch(
+    kind, cases, det_q, det_x, margin, reason = _core.singularity_batch(
         design, as_pairs("points", points), tol
     )
     ok = reason == 0
@@ -247,7 +282,7 @@ def singularity_batch(design: Design, points: Any, *, tol: float = 1e-9) -> Sing
     kinds = names[np.where(ok, kind, len(names) - 1).astype(np.intp)]
     masks, rows = np.unique(np.where(ok, cases, 0).astype(np.intp), return_inverse=True)
     letters = np.array(["".join(c for k, c in enumerate(_CASES) if m >> k & 1) for m in masks])
-    return SingularityBatch(kinds, letters[rows.reshape(-1)], det_jq, det_jx, margin, reason)
+    return SingularityBatch(kinds, letters[rows.reshape(-1)], det_q, det_x, margin, reason)
 
 
 def rod_clearance_batch(design: Design, points: Any) -> RodClearanceBatch:

@@ -35,6 +35,9 @@ from . import _core
 from ._arrays import as_pairs
 from ._core import Design, Grid
 from .errors import UnreachableError
+from .names import Columns, deprecated
+from .results import Result
+from .workspace import _GlobalMeans
 
 FloatArray = npt.NDArray[np.float64]
 JointType = Literal["P", "R", "Pa"]
@@ -362,7 +365,7 @@ def save_mechanism(m: Mechanism, path: str | Path) -> None:
 
 
 @dataclass(frozen=True)
-class MechanismIK:
+class MechanismIK(Result):
     """Every joint of both limbs for a platform point (mm or rad), and the limits it violates
     (``reason`` 0: inside the workspace)."""
 
@@ -386,11 +389,49 @@ def ik(m: Mechanism, x_P: float, y_P: float) -> MechanismIK:
     return MechanismIK(tuple(a), tuple(b), act, int(r))
 
 
-def ik_batch(m: Mechanism, points: Any) -> tuple[FloatArray, npt.NDArray[np.uint32]]:
-    """Batch IK on an (N, 2) array of platform points, in parallel in Rust: the actuated joints
-    (N, 2) and a reason code per point; NaN where a limb has no root or a constraint fails."""
+@dataclass(frozen=True)
+class MechanismIKBatch(Result):
+    """:func:`ik_batch` of N points: the actuated joints (N, 2) (mm or rad) and a reason code
+    (N,); NaN where a limb has no root or a constraint fails (``reason != 0``)."""
+
+    actuated: FloatArray
+    reason: npt.NDArray[np.uint32]
+
+    @property
+    def ok(self) -> npt.NDArray[np.bool_]:
+        """True where the point is feasible."""
+        return self.reason == 0
+
+    def __iter__(self) -> Any:
+        """Deprecated: 0.1 returned the tuple ``(actuated, reason)``."""
+        deprecated("actuated, reason = ik_batch(...)", "ik_batch(...).actuated, .reason")
+        return iter((self.actuated, self.reason))
+
+
+def ik_batch(m: Mechanism, points: Any) -> MechanismIKBatch:
+    """Batch IK on an (N, 2) array of platform points (mm), in parallel in Rust.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm.
+
+    Returns
+    -------
+    MechanismIKBatch
+        The actuated joints (N, 2) and a reason code per point.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> b = p2t.mechanism.ik_batch(p2t.family.mechanism("2-PPa"), [[97.5, 80.0]])
+    >>> b.actuated.shape, b.reason.tolist()
+    ((1, 2), [0])
+    """
     act, reason = _core.mechanism_ik_batch(m.core, as_pairs("points", points))
-    return np.asarray(act), np.asarray(reason)
+    return MechanismIKBatch(np.asarray(act), np.asarray(reason))
 
 
 def ik_branches(m: Mechanism, x_P: float, y_P: float) -> dict[tuple[int, int], MechanismIK]:
@@ -409,7 +450,7 @@ def ik_branches(m: Mechanism, x_P: float, y_P: float) -> dict[tuple[int, int], M
 
 
 @dataclass(frozen=True)
-class Assembly:
+class Assembly(Result):
     """One solution of the forward kinematics."""
 
     x_P: float
@@ -428,7 +469,7 @@ def fk(m: Mechanism, q_A: float, q_B: float) -> list[Assembly]:
 
 
 @dataclass(frozen=True)
-class MechanismJacobians:
+class MechanismJacobians(Result):
     """J_Q (its diagonal), J_X, J = −J_Q⁻¹ J_X (q̇ = J ẋ; an angular actuator's row times its
     rod length, so that J is in mm/mm), LCI and the singularity margins:
     Hadamard ratios of each limb's Jacobian (0: type I) and of J_X (0: type II)."""
@@ -505,7 +546,7 @@ Norm = Literal["spectral", "frobenius"]
 
 
 @dataclass(frozen=True)
-class MechanismWorkspace:
+class MechanismWorkspace(Result):
     """A grid search: reason codes and maps (ny, nx) of :data:`FIELDS`, NaN off the workspace."""
 
     mechanism: Mechanism
@@ -551,49 +592,49 @@ def workspace(
     g = grid if grid is not None else mechanism_grid(m)
     p = _path(m, path)
     reason, maps = _core.mechanism_workspace_map(m.core, g, norm, p)
-    return MechanismWorkspace(m, g, reason, dict(maps))
+    return MechanismWorkspace(m, g, reason, Columns(maps))
 
 
 @dataclass(frozen=True)
-class MechanismGlobalIndices:
-    """Global indices over the workspace nodes (eqs. 35–37) and the workspace figures."""
+class MechanismGlobalIndices(_GlobalMeans):
+    """Global indices over the workspace nodes (eqs. 35–37) and the workspace figures; the
+    fields of :class:`planar2t.GlobalIndices` they share mean the same.
+
+    Attributes
+    ----------
+    conditioned : int
+        The workspace nodes the means are taken over: margin ≥ ``min_margin``.
+    min_margin : float
+        That bound.
+    """
 
     poses: int
     area_mm2: float
-    #: The workspace nodes the means are taken over: margin ≥ ``min_margin``.
-    conditioned: int
-    GEC: dict[str, float]
-    GEP: dict[str, float]
-    GER: dict[str, float]
+    GEC_Tx: float
+    GEC_Ty: float
+    GEP_Tx: float
+    GEP_Ty: float
+    GER_TxTy: float
+    GER_TyTx: float
     mean_LCI: float
     mean_LECI: float
-    LCI_range: tuple[float, float]
+    LCI_range: tuple[float, float] | None
+    x_range: tuple[float, float] | None
+    y_range: tuple[float, float] | None
+    conditioned: int
     min_margin: float
-    x_range: tuple[float, float]
-    y_range: tuple[float, float]
 
     @property
     def conditioned_fraction(self) -> float:
         """conditioned / poses: with ``min_margin`` = :data:`SINGULARITY_MARGIN`, the
-        singularity-free fraction of the workspace."""
+        singularity-free fraction of the workspace (NaN without a workspace)."""
         return self.conditioned / self.poses if self.poses else float("nan")
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "poses": self.poses,
-            "area_mm2": self.area_mm2,
-            "conditioned": self.conditioned,
-            "conditioned_fraction": self.conditioned_fraction,
-            "GEC": dict(self.GEC),
-            "GEP": dict(self.GEP),
-            "GER": dict(self.GER),
-            "mean_LCI": self.mean_LCI,
-            "mean_LECI": self.mean_LECI,
-            "LCI_range": list(self.LCI_range),
-            "min_margin": self.min_margin,
-            "x_range": list(self.x_range),
-            "y_range": list(self.y_range),
-        }
+    def to_dict(self) -> Columns[Any]:
+        """The fields by key, and ``conditioned_fraction``."""
+        d = super().to_dict()
+        d["conditioned_fraction"] = self.conditioned_fraction
+        return d
 
 
 def global_indices(
@@ -611,24 +652,12 @@ def global_indices(
     g = grid if grid is not None else mechanism_grid(m)
     p = _path(m, path)
     r = _core.mechanism_global_indices(m.core, g, norm, p, float(min_margin))
-    return MechanismGlobalIndices(
-        poses=r["poses"],
-        area_mm2=r["area_mm2"],
-        conditioned=r["conditioned"],
-        GEC={"Tx": r["GEC"][0], "Ty": r["GEC"][1]},
-        GEP={"Tx": r["GEP"][0], "Ty": r["GEP"][1]},
-        GER={"Tx/Ty": r["GER"][0], "Ty/Tx": r["GER"][1]},
-        mean_LCI=r["mean_LCI"],
-        mean_LECI=r["mean_LECI"],
-        LCI_range=tuple(r["LCI_range"]),
-        min_margin=r["min_margin"],
-        x_range=tuple(r["x_range"]),
-        y_range=tuple(r["y_range"]),
-    )
+    return MechanismGlobalIndices(**_GlobalMeans._flat(r), conditioned=r["conditioned"],
+                                  min_margin=r["min_margin"])
 
 
 @dataclass(frozen=True)
-class ErrorModelCheck:
+class ErrorModelCheck(Result):
     """The error model against Monte-Carlo: the platform displacements of ``samples``
     mechanisms perturbed by normal errors of ``sigma`` mm in every uniform source, against
     J_E·δ; ``covariance`` of the displacements against ``predicted`` = σ² J_E J_Eᵀ."""

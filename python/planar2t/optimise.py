@@ -77,7 +77,7 @@ def evaluate(task: tuple[str, Mapping[str, float], tuple[int, int], float, Footp
     return {
         "area_mm2": gi.conditioned * step * step,
         "mean_LCI": gi.mean_LCI if ok else math.inf,
-        "GEC_max": max(gi.GEC.values()) if ok else math.inf,
+        "GEC_max": max(gi.GEC_Tx, gi.GEC_Ty) if ok else math.inf,
         "conditioned": float(gi.conditioned),
     }
 

@@ -28,9 +28,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from . import names
 from ._mpl import FIGURE_FORMATS, figure_format, new_figure, save_figure
 from .indices import error_indices, lci_closed_form
 from .kinematics import REASON_BITS, singularity
+from .published import printed
 from .workspace import Design, design_grid, exact_workspace, global_indices, workspace
 
 Data = dict[str, npt.NDArray[Any]]
@@ -44,9 +46,6 @@ PAPER_VALUES: dict[str, Any] = {
     "LCI_min_y": 71.0,
     "LCI_L2_range": (2.0675, 3.3711),
     "LECI_best_y": 77.0,
-    "GEC": {"Tx": 1.8565, "Ty": 1.1585},
-    "GEP": {"Tx": 0.8336, "Ty": 0.5305},
-    "GER": {"Tx": 1.7093, "Ty": 0.6606},
 }
 #: The L2 sweep of Fig. 12(b, c), mm.
 PAPER_L2 = np.arange(100.0, 121.0)
@@ -387,8 +386,8 @@ def error_profile_data(design: Design | None = None, *, y: Sequence[float] | Non
         "LEC_Ty": np.array([k.LEC_Ty for k in e]),
         "LEP_Tx": np.array([k.LEP_Tx for k in e]),
         "LEP_Ty": np.array([k.LEP_Ty for k in e]),
-        "LER_Tx/Ty": np.array([k.LER_TxTy for k in e]),
-        "LER_Ty/Tx": np.array([k.LER_TyTx for k in e]),
+        "LER_TxTy": np.array([k.LER_TxTy for k in e]),
+        "LER_TyTx": np.array([k.LER_TyTx for k in e]),
     }
 
 
@@ -455,28 +454,27 @@ def fig_error_indices(
     d = _design(design)
     data = data if data is not None else error_profile_data(d)
     other = "Ty" if dof == "Tx" else "Tx"
-    ler = f"LER_{dof}/{other}"
+    ratio = f"{dof}{other}"
     g = global_indices(d, design_grid(d, step=1.0, y_max=PAPER_Y_MAX))
-    ger = f"{dof}/{other}"
     fig = new_figure((6.6, 5.2))
     ax = fig.add_subplot()
     y = data["y_P"]
     series = [
-        (f"LEC({dof})", data[f"LEC_{dof}"], g.GEC[dof], "GEC"),
-        (f"LEP({dof})", data[f"LEP_{dof}"], g.GEP[dof], "GEP"),
-        (f"LER({dof}/{other})", data[ler], g.GER[ger], "GER"),
+        (names.label(f"{local}_{suffix}"), data[f"{local}_{suffix}"], f"G{local[1:]}_{suffix}")
+        for local, suffix in (("LEC", dof), ("LEP", dof), ("LER", ratio))
     ]
     paper = _is_paper(d)
     right = float(y[-1]) + 0.04 * float(y[-1] - y[0])
-    for n, (label, v, mean, gname) in enumerate(series):
-        ax.plot(y, v, "-o", ms=3, color=f"C{n}", label=f"{label}; {gname} = {mean:.4f}")
+    for n, (name, v, key) in enumerate(series):
+        mean = getattr(g, key)
+        ax.plot(y, v, "-o", ms=3, color=f"C{n}", label=f"{name}; {names.label(key)} = {mean:.4f}")
         ax.axhline(mean, color=f"C{n}", ls="--", lw=0.9)
         if paper:
             # Ours and the paper's agree to the printed digits, so lines would lie on one
             # another: the paper's value is a diamond at the right edge instead.
-            pv = PAPER_VALUES[gname][dof]
+            pv = printed(key).value
             ax.plot([right], [pv], "D", color=f"C{n}", mec="black", ms=7, clip_on=False,
-                    label=f"paper {gname}({dof}) = {pv}", zorder=4)
+                    label=f"paper {names.label(key)} = {printed(key).text}", zorder=4)
     ax.set_xlim(float(y[0]) - 0.5, right + 0.8)
     ax.set_xlabel("y_P (mm)")
     ax.set_ylabel(f"LEC, LEP, LER {DIMENSIONLESS}")

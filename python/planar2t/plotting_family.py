@@ -34,8 +34,6 @@ def row_value(row: FamilyRow, key: str) -> float:
         return math.nan
     if key == "area_per_footprint":
         return row.area_per_footprint
-    if key.startswith("GEC_"):
-        return gi.GEC[key[4:]]
     return float(getattr(gi, key))
 
 

@@ -247,7 +247,7 @@ def synthesis_section(ctx: Context) -> Section:
             mech_rows,
             f"The {len(s.mechanisms)} mechanisms: Fig. 3, Fig. 5, Table 1 (28) and Table 2 (42)",
         ),
-        f"{one_dof} candidate pairs with a 2-joint R-limb (RR, RP, RPa) leave the platform 1 DOF: that is "
+        f"{one_dof} candidate pairs with a 2-joint R-limb (RR, PR, RPa) leave the platform 1 DOF: that is "
         "why the paper lists only 3-joint R-limbs.",
         Table(
             ["item", "printed", "computed", "agrees", "note"],
@@ -406,9 +406,9 @@ def error_section(ctx: Context) -> Section:
         return s.add(f"This design reaches no pose of the paper's grid (1 mm, y_P ≤ {Y_CAP:g} mm): no "
                      "global indices.")
     rows = [
-        ["GEC", fmt(gi.GEC["Tx"], 4), fmt(gi.GEC["Ty"], 4)],
-        ["GEP", fmt(gi.GEP["Tx"], 4), fmt(gi.GEP["Ty"], 4)],
-        ["GER (Tx/Ty, Ty/Tx)", fmt(gi.GER["Tx/Ty"], 4), fmt(gi.GER["Ty/Tx"], 4)],
+        ["GEC", fmt(gi.GEC_Tx, 4), fmt(gi.GEC_Ty, 4)],
+        ["GEP", fmt(gi.GEP_Tx, 4), fmt(gi.GEP_Ty, 4)],
+        ["GER (Tx/Ty, Ty/Tx)", fmt(gi.GER_TxTy, 4), fmt(gi.GER_TyTx, 4)],
     ]
     if ctx.compare:
         rows += [["published GEC / GEP / GER (Sec. IV-D)",

@@ -27,6 +27,8 @@ import numpy as np
 from ._core import Design
 from .indices import error_indices, lci, lci_closed_form
 from .kinematics import ik
+from .names import GLOBAL_ERROR_INDICES
+from .names import label as quantity_label
 from .published import printed
 from .workspace import design_grid, exact_workspace, global_indices, workspace
 
@@ -344,13 +346,10 @@ def error_index_checks(design: Design, compare: bool) -> list[Check]:
                   reading="reading 6 (spectral LECI)", how="1 mm rows of the paper's grid",
                   alternatives=[Alternative("Frobenius norm in eq. 31", frob.LECI_best_y)]),
     ]
-    for idx, dof in (("GEC", "Tx"), ("GEP", "Tx"), ("GER", "Tx/Ty"), ("GEC", "Ty"), ("GEP", "Ty"),
-                     ("GER", "Ty/Tx")):
-        def value(g: Any, idx: str = idx, dof: str = dof) -> float:
-            return float(getattr(g, idx)[dof])
-
-        alts = [Alternative(f"on the grid with {k}", value(gis[k])) for k in grids if k != "paper"]
-        rows.append(paper_row("error indices", f"{idx}_{dof}", f"{idx}({dof})", value(gi), compare,
+    for key in GLOBAL_ERROR_INDICES:
+        alts = [Alternative(f"on the grid with {k}", float(getattr(gis[k], key)))
+                for k in grids if k != "paper"]
+        rows.append(paper_row("error indices", key, quantity_label(key), float(getattr(gi, key)), compare,
                               reading=reading, how=how, alternatives=alts))
     rows += _local_index_statements(design, compare, gi.y_range)
     return rows

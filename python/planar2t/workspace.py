@@ -8,7 +8,7 @@ x_P on half-integers, y_P ≤ 95 mm (the unstated cap of ERRATA 8).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -17,6 +17,8 @@ import numpy.typing as npt
 
 from . import _core
 from ._core import Design, Grid
+from .names import Columns, current, deprecated, dof_dict
+from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -70,7 +72,7 @@ def _grid_arg(grid: Any) -> Grid:
 
 
 @dataclass(frozen=True)
-class Workspace:
+class Workspace(Result):
     """A grid search: per-node reason codes and maps of shape (ny, nx), NaN off the workspace.
 
     ``maps`` holds x_A5, x_B5, theta1, theta2 and, when indices were asked, LCI, LECI, LEC_Tx,
@@ -148,49 +150,99 @@ def workspace(
         fields = [fields]
     if fields is None and not indices:
         fields = MAP_FIELDS[:4]
+    if isinstance(fields, (list, tuple)):  # anything else is the core's to refuse, by name
+        fields = [current(f) for f in fields]
     reason, maps = _core.workspace_map(d, g, None if fields is None else list(fields), norm, path)
-    return Workspace(d, g, reason, dict(maps))
+    return Workspace(d, g, reason, Columns(maps))
+
+
+class _GlobalMeans(Result):
+    """What the global indices of the 2-PPa and of any mechanism share (eqs. 35–37).
+
+    The means are over the workspace nodes of a grid; when it holds none (``poses == 0``) the
+    means are NaN and the ranges None: there is nothing to average or bound.
+    """
+
+    __slots__ = ()
+    GEC_Tx: float
+    GEC_Ty: float
+    GEP_Tx: float
+    GEP_Ty: float
+    GER_TxTy: float
+    GER_TyTx: float
+
+    @staticmethod
+    def _flat(r: Mapping[str, Any]) -> dict[str, Any]:
+        """The core's reduction as the common fields (ranges None when nothing was reduced)."""
+        def span(key: str) -> tuple[float, float] | None:
+            return (float(r[key][0]), float(r[key][1])) if r["poses"] else None
+
+        return {
+            "poses": r["poses"], "area_mm2": r["area_mm2"],
+            "GEC_Tx": r["GEC"][0], "GEC_Ty": r["GEC"][1],
+            "GEP_Tx": r["GEP"][0], "GEP_Ty": r["GEP"][1],
+            "GER_TxTy": r["GER"][0], "GER_TyTx": r["GER"][1],
+            "mean_LCI": r["mean_LCI"], "mean_LECI": r["mean_LECI"],
+            "LCI_range": span("LCI_range"), "x_range": span("x_range"), "y_range": span("y_range"),
+        }
+
+    def _dofs(self, prefix: str) -> dict[str, float]:
+        deprecated(prefix, f"{prefix}_Tx, {prefix}_Ty" if prefix != "GER" else "GER_TxTy, GER_TyTx")
+        return dof_dict(self.to_dict(), prefix)
+
+    @property
+    def GEC(self) -> dict[str, float]:
+        """Deprecated: ``{"Tx": GEC_Tx, "Ty": GEC_Ty}``."""
+        return self._dofs("GEC")
+
+    @property
+    def GEP(self) -> dict[str, float]:
+        """Deprecated: ``{"Tx": GEP_Tx, "Ty": GEP_Ty}``."""
+        return self._dofs("GEP")
+
+    @property
+    def GER(self) -> dict[str, float]:
+        """Deprecated: ``{"Tx/Ty": GER_TxTy, "Ty/Tx": GER_TyTx}``."""
+        return self._dofs("GER")
 
 
 @dataclass(frozen=True)
-class GlobalIndices:
-    """Global indices (eqs. 35–37) as means over the workspace nodes of a grid.
+class GlobalIndices(_GlobalMeans):
+    """Global indices of the 2-PPa (eqs. 35–37) as means over the workspace nodes of a grid.
 
-    When the grid holds no workspace node (``poses == 0``) the means are NaN and the ranges
-    None: there is nothing to average or bound."""
+    Attributes
+    ----------
+    poses : int
+        The workspace nodes (SODP).
+    area_mm2 : float
+        poses × step² (mm²).
+    GEC_Tx, GEC_Ty, GEP_Tx, GEP_Ty, GER_TxTy, GER_TyTx : float
+        The global error coefficients, proportions and ratios (eqs. 35–37).
+    mean_LCI, mean_LECI : float
+        LCI and LECI averaged over the nodes.
+    LCI_range, LECI_range : (float, float) or None
+        Their smallest and largest value; None when ``poses == 0``.
+    x_range, y_range : (float, float) or None
+        The nodes' X and Y bounds (mm); None when ``poses == 0``.
+    LECI_best_y : float
+        The height (mm) of the node with the smallest LECI.
+    """
 
     poses: int
     area_mm2: float
-    GEC: dict[str, float]
-    GEP: dict[str, float]
-    GER: dict[str, float]
+    GEC_Tx: float
+    GEC_Ty: float
+    GEP_Tx: float
+    GEP_Ty: float
+    GER_TxTy: float
+    GER_TyTx: float
     mean_LCI: float
     mean_LECI: float
     LCI_range: tuple[float, float] | None
+    x_range: tuple[float, float] | None
+    y_range: tuple[float, float] | None
     LECI_range: tuple[float, float] | None
     LECI_best_y: float
-    y_range: tuple[float, float] | None
-    x_range: tuple[float, float] | None
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "poses": self.poses,
-            "area_mm2": self.area_mm2,
-            "GEC": dict(self.GEC),
-            "GEP": dict(self.GEP),
-            "GER": dict(self.GER),
-            "mean_LCI": self.mean_LCI,
-            "mean_LECI": self.mean_LECI,
-            "LCI_range": _listed(self.LCI_range),
-            "LECI_range": _listed(self.LECI_range),
-            "LECI_best_y": self.LECI_best_y,
-            "y_range": _listed(self.y_range),
-            "x_range": _listed(self.x_range),
-        }
-
-
-def _listed(r: tuple[float, float] | None) -> list[float] | None:
-    return None if r is None else list(r)
 
 
 def global_indices(
@@ -206,28 +258,15 @@ def global_indices(
     d = _design_arg(design)
     g = Grid.paper() if grid is None else _grid_arg(grid)
     r = _core.global_indices_of(d, g, norm, path)
-
-    def span(key: str) -> tuple[float, float] | None:
-        return (r[key][0], r[key][1]) if r["poses"] else None
-
     return GlobalIndices(
-        poses=r["poses"],
-        area_mm2=r["area_mm2"],
-        GEC={"Tx": r["GEC"][0], "Ty": r["GEC"][1]},
-        GEP={"Tx": r["GEP"][0], "Ty": r["GEP"][1]},
-        GER={"Tx/Ty": r["GER"][0], "Ty/Tx": r["GER"][1]},
-        mean_LCI=r["mean_LCI"],
-        mean_LECI=r["mean_LECI"],
-        LCI_range=span("LCI_range"),
-        LECI_range=span("LECI_range"),
+        **_GlobalMeans._flat(r),
+        LECI_range=(r["LECI_range"][0], r["LECI_range"][1]) if r["poses"] else None,
         LECI_best_y=r["LECI_best_y"],
-        y_range=span("y_range"),
-        x_range=span("x_range"),
     )
 
 
 @dataclass(frozen=True)
-class ExactWorkspace:
+class ExactWorkspace(Result):
     """The continuous workspace: Y bounds (mm) and area (mm²) without a grid."""
 
     y_range: tuple[float, float]

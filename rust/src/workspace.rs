@@ -42,8 +42,8 @@ pub const MAP_FIELDS: [&str; 13] = [
     "LEC_Ty",
     "LEP_Tx",
     "LEP_Ty",
-    "LER_Tx/Ty",
-    "LER_Ty/Tx",
+    "LER_TxTy",
+    "LER_TyTx",
     "margin",
 ];
 

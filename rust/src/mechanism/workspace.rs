@@ -22,7 +22,7 @@ use rayon::prelude::*;
 
 /// The per-node map fields, in order: the actuated joints, then the local indices.
 pub const FIELDS: [&str; 11] =
-    ["q_A", "q_B", "LCI", "LECI", "LEC_Tx", "LEC_Ty", "LEP_Tx", "LEP_Ty", "LER_Tx/Ty", "LER_Ty/Tx", "margin"];
+    ["q_A", "q_B", "LCI", "LECI", "LEC_Tx", "LEC_Ty", "LEP_Tx", "LEP_Ty", "LER_TxTy", "LER_TyTx", "margin"];
 
 /// The comparison's threshold of a singularity-free node: a singularity margin
 /// (`Jacobians::margin`, a |sine|) of at least 0.1, about 5.7° from a rank drop.
