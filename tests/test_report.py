@@ -66,6 +66,31 @@ def test_the_report_marks_its_folder_and_vouches_for_its_design_toml(prototype_r
     assert prepare_folder(prototype_report) == prototype_report  # a later run may write into it
 
 
+def test_every_key_and_column_is_one_name(prototype_report: Path) -> None:
+    # planar2t.names: JSON keys and CSV headers use the keys, never 0.1's spellings ("LER_Tx/Ty").
+    from planar2t.names import DEPRECATED
+
+    seen: set[str] = set()
+
+    def keys(o: object) -> None:
+        if isinstance(o, dict):
+            seen.update(o)
+            for v in o.values():
+                keys(v)
+        elif isinstance(o, list):
+            for v in o:
+                keys(v)
+
+    for f in prototype_report.rglob("*.json"):
+        keys(json.loads(f.read_text(encoding="utf-8")))
+    for f in prototype_report.rglob("*.csv"):
+        header = next(ln for ln in f.read_text(encoding="utf-8").splitlines() if not ln.startswith("#"))
+        seen.update(header.split(","))
+    assert "GER_TxTy" in seen and "LER_TxTy" in seen
+    assert not seen & set(DEPRECATED), seen & set(DEPRECATED)
+    assert not {k for k in seen if "/" in k}
+
+
 def test_the_headline_counts_only_printed_numbers(prototype_report: Path) -> None:
     md = (prototype_report / "report.md").read_text()
     assert "**21 of 21 published numbers reproduced**" in md

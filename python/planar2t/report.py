@@ -413,7 +413,7 @@ def error_section(ctx: Context) -> Section:
     if ctx.compare:
         rows += [["published GEC / GEP / GER (Sec. IV-D)",
                   *[" / ".join(printed(f"{i}_{dof}").text for i, dof in zip(("GEC", "GEP", "GER"), dofs))
-                    for dofs in (("Tx", "Tx", "Tx/Ty"), ("Ty", "Ty", "Ty/Tx"))]]]
+                    for dofs in (("Tx", "Tx", "TxTy"), ("Ty", "Ty", "TyTx"))]]]
     s.add(
         f"J_E of eq. 38 (2×7, sources x_A5, x_B5, L2 … L6); LECI with the spectral norm and the "
         f"Moore–Penrose inverse; LEC, LEP, LER per DOF row with their squares restored. Global means "

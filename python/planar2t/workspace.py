@@ -76,7 +76,7 @@ class Workspace(Result):
     """A grid search: per-node reason codes and maps of shape (ny, nx), NaN off the workspace.
 
     ``maps`` holds x_A5, x_B5, theta1, theta2 and, when indices were asked, LCI, LECI, LEC_Tx,
-    LEC_Ty, LEP_Tx, LEP_Ty, LER_Tx/Ty, LER_Ty/Tx and the singularity margin.
+    LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx and the singularity margin.
     """
 
     design: Design
