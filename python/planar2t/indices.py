@@ -25,25 +25,111 @@ Norm = Literal["spectral", "frobenius"]
 
 
 def lci(design: Design, x_P: float, y_P: float) -> float:
-    """LCI = ‖J‖_F ‖J⁻¹‖_F (eq. 23) at a point; independent of x_P."""
+    """The local conditioning index LCI = ‖J‖_F ‖J⁻¹‖_F (eq. 23) at a point; independent of x_P.
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    float
+        LCI ≥ 2 (dimensionless).
+
+    Raises
+    ------
+    UnreachableError
+        When a limb cannot reach the point.
+    ValueError
+        At a singularity (LCI infinite).
+
+    Examples
+    --------
+    >>> round(lci(Design.paper(), 97.5, 80.0), 4)
+    2.0833
+    """
     return _core.local_condition_index(design, float(x_P), float(y_P))
 
 
 def lci_closed_form(L2: float, L4: float, y_P: float) -> float:
-    """Eq. 24 (eq. 25 when L2 = L4): LCI from y_P and the rod lengths alone."""
+    """LCI from y_P and the rod lengths alone: eq. 24 (eq. 25 when L2 = L4).
+
+    Parameters
+    ----------
+    L2, L4 : float
+        The rod lengths (mm).
+    y_P : float
+        The platform's height (mm), 0 < |y_P| < min(L2, L4).
+
+    Returns
+    -------
+    float
+        LCI (dimensionless), equal to :func:`lci`.
+
+    Raises
+    ------
+    ValueError
+        When y_P is out of that range or a length is not positive.
+
+    Examples
+    --------
+    >>> round(lci_closed_form(100.0, 100.0, 80.0), 4)
+    2.0833
+    """
     return _core.lci_closed_form(float(L2), float(L4), float(y_P))
 
 
 def error_jacobian(design: Design, x_P: float, y_P: float) -> npt.NDArray[np.float64]:
-    """J_E of eq. 38, shape (2, 7): rows Tx, Ty; columns the sources of eq. 39
-    (x_A5, x_B5, L2, L3, L4, L5, L6)."""
+    """The error Jacobian J_E of eq. 38 at a point.
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    ndarray, shape (2, 7)
+        Rows Tx, Ty; columns the error sources of eq. 39 (x_A5, x_B5, L2, L3, L4, L5, L6), mm/mm.
+
+    Raises
+    ------
+    UnreachableError
+        When a limb cannot reach the point.
+    ValueError
+        At a type-II singularity (J_XE singular).
+
+    Examples
+    --------
+    >>> error_jacobian(Design.paper(), 97.5, 80.0).round(3)[0].tolist()
+    [0.5, 0.5, 0.833, 0.5, -0.833, -0.5, 0.0]
+    """
     return _core.error_jacobian_at(design, float(x_P), float(y_P))
 
 
 @dataclass(frozen=True)
 class ErrorIndices(Result):
     """The error indices of the 2-PPa at a pose (eqs. 31–34), dimensionless. Its error sources
-    are all linear, so J_E = J_LE, LLECI = LECI, and LAECI is absent (None)."""
+    are all linear, so J_E = J_LE, LLECI = LECI, and LAECI is absent (None).
+
+    Attributes
+    ----------
+    LECI, LLECI : float
+        The error-coupling index of J_E (eq. 31).
+    LAECI : None
+        No angular source.
+    LEC_Tx, LEC_Ty : float
+        The error coefficient of each DOF (eq. 32).
+    LEP_Tx, LEP_Ty : float
+        The error proportion of each DOF (eq. 33).
+    LER_TxTy, LER_TyTx : float
+        The error ratios Tx/Ty and Ty/Tx (eq. 34).
+    """
 
     LECI: float
     LLECI: float
@@ -59,7 +145,35 @@ class ErrorIndices(Result):
 def error_indices(
     design: Design, x_P: float, y_P: float, *, norm: Norm = "spectral"
 ) -> ErrorIndices:
-    """LECI, LEC, LEP, LER of the 2-PPa at a point (eqs. 31–34)."""
+    """LECI, LEC, LEP and LER of the 2-PPa at a point (eqs. 31–34).
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_P, y_P : float
+        The platform point (mm).
+    norm : {"spectral", "frobenius"}, default "spectral"
+        The norm of LECI (the paper's reading is spectral: ERRATA 6).
+
+    Returns
+    -------
+    ErrorIndices
+        The indices, dimensionless.
+
+    Raises
+    ------
+    UnreachableError
+        When a limb cannot reach the point.
+    ValueError
+        At a singularity (LECI infinite), or for an unknown ``norm``.
+
+    Examples
+    --------
+    >>> e = error_indices(Design.paper(), 97.5, 80.0)
+    >>> round(e.LECI, 4), round(e.LEC_Tx, 4), round(e.LER_TxTy * e.LER_TyTx, 12)
+    (1.1195, 1.5456, 1.0)
+    """
     leci, lec, lep, ler = _core.error_indices_at(design, float(x_P), float(y_P), norm)
     return ErrorIndices(leci, leci, None, lec[0], lec[1], lep[0], lep[1], ler[0], ler[1])
 
@@ -148,8 +262,15 @@ def error_model(
 
 @dataclass(frozen=True)
 class LCIBatch(_Batch):
-    """:func:`lci` of N points, shape (N,); NaN where ``reason != 0`` (a limb cannot reach, or
-    :data:`planar2t.REASON_SINGULAR` where LCI is infinite)."""
+    """:func:`lci` of N points.
+
+    Attributes
+    ----------
+    LCI : ndarray, shape (N,)
+        NaN where ``reason != 0``.
+    reason : ndarray of uint32, shape (N,)
+        The reach bits, or :data:`planar2t.REASON_SINGULAR` where LCI is infinite.
+    """
 
     LCI: FloatArray
     reason: npt.NDArray[np.uint32]
@@ -157,9 +278,15 @@ class LCIBatch(_Batch):
 
 @dataclass(frozen=True)
 class ErrorJacobianBatch(_Batch):
-    """:func:`error_jacobian` of N points: ``J_E`` of shape (N, 2, 7) (rows Tx, Ty; columns the
-    sources of eq. 39); NaN where ``reason != 0`` (a limb cannot reach, or
-    :data:`planar2t.REASON_SINGULAR` at a type-II singularity)."""
+    """:func:`error_jacobian` of N points.
+
+    Attributes
+    ----------
+    J_E : ndarray, shape (N, 2, 7)
+        Rows Tx, Ty; columns the sources of eq. 39 (mm/mm); NaN where ``reason != 0``.
+    reason : ndarray of uint32, shape (N,)
+        The reach bits, or :data:`planar2t.REASON_SINGULAR` at a type-II singularity.
+    """
 
     J_E: FloatArray
     reason: npt.NDArray[np.uint32]
@@ -167,9 +294,16 @@ class ErrorJacobianBatch(_Batch):
 
 @dataclass(frozen=True)
 class ErrorIndicesBatch(_Batch):
-    """:func:`error_indices` of N points, each of shape (N,); NaN where ``reason != 0`` (a limb
-    cannot reach, or :data:`planar2t.REASON_SINGULAR` where LECI is infinite). As for
-    :class:`ErrorIndices`, LLECI = LECI and there is no LAECI."""
+    """:func:`error_indices` of N points; as for :class:`ErrorIndices`, LLECI = LECI and there is
+    no LAECI.
+
+    Attributes
+    ----------
+    LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx : ndarray, shape (N,)
+        NaN where ``reason != 0``.
+    reason : ndarray of uint32, shape (N,)
+        The reach bits, or :data:`planar2t.REASON_SINGULAR` where LECI is infinite.
+    """
 
     LECI: FloatArray
     LEC_Tx: FloatArray
@@ -187,9 +321,28 @@ class ErrorIndicesBatch(_Batch):
 
 
 def lci_batch(design: Design, points: Any) -> LCIBatch:
-    """:func:`lci` at each row of an (N, 2) array of (x_P, y_P), mm; equal to the scalar call to
-    the bit where that returns. Parallel and GIL-free when large.
+    """:func:`lci` at each of N points; equal to the scalar call to the bit where that returns.
+    Parallel and without the GIL when large.
 
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm.
+
+    Returns
+    -------
+    LCIBatch
+        LCI and the reason, each (N,).
+
+    Raises
+    ------
+    ValueError
+        When ``points`` is not (N, 2), holds a NaN or lies beyond ±1e12 mm.
+
+    Examples
+    --------
     >>> b = lci_batch(Design.paper(), [[97.5, 80.0], [97.5, 0.0], [97.5, 150.0]])
     >>> b.LCI.round(4).tolist()[0], b.reason.tolist()[1:] == [_core.SINGULAR_BIT, 3]
     (2.0833, True)
@@ -198,8 +351,27 @@ def lci_batch(design: Design, points: Any) -> LCIBatch:
 
 
 def error_jacobian_batch(design: Design, points: Any) -> ErrorJacobianBatch:
-    """:func:`error_jacobian` at each row of an (N, 2) array of (x_P, y_P), mm.
+    """:func:`error_jacobian` at each of N points.
 
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm.
+
+    Returns
+    -------
+    ErrorJacobianBatch
+        J_E (N, 2, 7) and the reason (N,).
+
+    Raises
+    ------
+    ValueError
+        When ``points`` is not (N, 2), holds a NaN or lies beyond ±1e12 mm.
+
+    Examples
+    --------
     >>> error_jacobian_batch(Design.paper(), [[97.5, 80.0]]).J_E.shape
     (1, 2, 7)
     """
@@ -207,8 +379,29 @@ def error_jacobian_batch(design: Design, points: Any) -> ErrorJacobianBatch:
 
 
 def error_indices_batch(design: Design, points: Any, *, norm: Norm = "spectral") -> ErrorIndicesBatch:
-    """:func:`error_indices` at each row of an (N, 2) array of (x_P, y_P), mm.
+    """:func:`error_indices` at each of N points.
 
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm.
+    norm : {"spectral", "frobenius"}, default "spectral"
+        As for :func:`error_indices`.
+
+    Returns
+    -------
+    ErrorIndicesBatch
+        The indices and the reason, each (N,).
+
+    Raises
+    ------
+    ValueError
+        When ``points`` is not (N, 2), holds a NaN or lies beyond ±1e12 mm.
+
+    Examples
+    --------
     >>> b = error_indices_batch(Design.paper(), [[97.5, 80.0]])
     >>> bool(b.LECI[0] == error_indices(Design.paper(), 97.5, 80.0).LECI)
     True

@@ -37,7 +37,17 @@ class _Batch(Result):
 
 @dataclass(frozen=True)
 class IKBatch(_Batch):
-    """Batch inverse kinematics, struct of arrays of shape (N,); NaN where ``reason != 0``."""
+    """:func:`ik_batch` of N points: a struct of arrays, each (N,); NaN where ``reason != 0``.
+
+    Attributes
+    ----------
+    x_A5, x_B5 : ndarray, shape (N,)
+        The sliders (mm).
+    theta1, theta2 : ndarray, shape (N,)
+        The rod angles (rad).
+    reason : ndarray of uint32, shape (N,)
+        0 where feasible, else the bits of :data:`REASON_BITS` that fail.
+    """
 
     x_A5: FloatArray
     x_B5: FloatArray
@@ -48,7 +58,17 @@ class IKBatch(_Batch):
 
 @dataclass(frozen=True)
 class FKBatch(_Batch):
-    """Batch forward kinematics, struct of arrays of shape (N,); NaN where ``reason != 0``."""
+    """:func:`fk_batch` of N slider pairs: a struct of arrays, each (N,); NaN where ``reason != 0``.
+
+    Attributes
+    ----------
+    x_P, y_P : ndarray, shape (N,)
+        The platform point (mm).
+    theta1, theta2 : ndarray, shape (N,)
+        The rod angles (rad).
+    reason : ndarray of uint32, shape (N,)
+        0 where feasible, else the bits of :data:`REASON_BITS` that fail.
+    """
 
     x_P: FloatArray
     y_P: FloatArray
@@ -59,7 +79,17 @@ class FKBatch(_Batch):
 
 @dataclass(frozen=True)
 class Jacobians(Result):
-    """J_Q, J_X as printed in eq. 19, and J with [ẋ_A5, ẋ_B5] = J [ẋ_P, ẏ_P] (= −J_Q⁻¹ J_X)."""
+    """The Jacobians of eqs. 19–20 at a pose.
+
+    Attributes
+    ----------
+    J_Q : ndarray, shape (2, 2)
+        diag(−η₁, −η₂) as printed in eq. 19 (mm).
+    J_X : ndarray, shape (2, 2)
+        [[η₁, y_P], [η₂, y_P]] as printed in eq. 19 (mm).
+    J : ndarray, shape (2, 2)
+        −J_Q⁻¹ J_X, with [ẋ_A5, ẋ_B5] = J [ẋ_P, ẏ_P] (mm/mm).
+    """
 
     J_Q: FloatArray
     J_X: FloatArray
@@ -114,11 +144,30 @@ class Singularity(_Determinants, Result):
 
 
 def ik(design: Design, x_P: float, y_P: float, *, check_limits: bool = True) -> IKSolution:
-    """Inverse kinematics (eqs. 10, 13, θ2 obtuse: ERRATA 1) of the platform point (x_P, y_P), mm.
+    """Inverse kinematics of the platform point (eqs. 10, 13; θ2 obtuse: ERRATA 1).
 
-    Raises :class:`UnreachableError` naming the violated constraints; ``check_limits=False``
-    gives the bare geometry (only a limb too short is refused).
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_P, y_P : float
+        The platform point (mm).
+    check_limits : bool, default True
+        Refuse a pose outside the strokes, the angle limits or with interfering rods; False gives
+        the bare geometry (only a limb too short is refused).
 
+    Returns
+    -------
+    IKSolution
+        The sliders ``x_A5``, ``x_B5`` (mm) and the rod angles ``theta1``, ``theta2`` (rad).
+
+    Raises
+    ------
+    UnreachableError
+        Naming the violated constraints (a ``ValueError``).
+
+    Examples
+    --------
     >>> s = ik(Design.paper(), 110.0, 90.0)
     >>> round(s.x_A5 + 17.5, 3), round(s.x_B5 + 17.5, 2)
     (83.911, 171.09)
@@ -129,19 +178,75 @@ def ik(design: Design, x_P: float, y_P: float, *, check_limits: bool = True) -> 
 def fk(
     design: Design, x_A5: float, x_B5: float, *, mode: Mode = "up", check_limits: bool = True
 ) -> FKSolution:
-    """Forward kinematics (eqs. 17–18) of the sliders (mm) in assembly mode "up" (y_P > 0) or
-    "down"."""
+    """Forward kinematics of the sliders (eqs. 17–18).
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_A5, x_B5 : float
+        The sliders' positions on the rail (mm).
+    mode : {"up", "down"}, default "up"
+        The assembly mode: the platform above the rail (y_P > 0) or below it.
+    check_limits : bool, default True
+        As for :func:`ik`; "down" always breaks the angle limits, so it needs False.
+
+    Returns
+    -------
+    FKSolution
+        The platform point ``x_P``, ``y_P`` (mm) and ``theta1``, ``theta2`` (rad).
+
+    Raises
+    ------
+    UnreachableError
+        When the rods cannot meet the platform, or a limit is broken.
+
+    Examples
+    --------
+    >>> d = Design.paper()
+    >>> s = ik(d, 110.0, 90.0)
+    >>> p = fk(d, s.x_A5, s.x_B5)
+    >>> round(p.x_P, 9), round(p.y_P, 9)
+    (110.0, 90.0)
+    """
     return _core.fk(design, x_A5, x_B5, mode=mode, check_limits=check_limits)
 
 
 def ik_batch(
     design: Design, points: Any, *, check_limits: bool = True, out: IKBatch | None = None
 ) -> IKBatch:
-    """Inverse kinematics of an (N, 2) array of (x_P, y_P), mm; parallel and GIL-free when large.
+    """Inverse kinematics of many points at once; parallel and without the GIL when large.
 
-    Any real (N, 2) array is taken; only one that is not C-contiguous float64 is copied. ``out``,
-    a result of an earlier call with the same N, is filled in place and returned (no new
-    memory: the fast way to repeat calls)."""
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm. Any real array is taken; only one that is not C-contiguous
+        float64 is copied.
+    check_limits : bool, default True
+        As for :func:`ik`.
+    out : IKBatch, optional
+        A result of an earlier call with the same N, filled in place and returned (no new
+        memory: the fast way to repeat calls).
+
+    Returns
+    -------
+    IKBatch
+        ``x_A5``, ``x_B5`` (mm), ``theta1``, ``theta2`` (rad), each (N,), NaN where ``reason``
+        (N,) is not 0; ``reason`` holds bits of :data:`REASON_BITS`.
+
+    Raises
+    ------
+    ValueError
+        When ``points`` is not (N, 2), holds a NaN or lies beyond ±1e12 mm.
+
+    Examples
+    --------
+    >>> b = ik_batch(Design.paper(), [[110.0, 90.0], [110.0, 500.0]])
+    >>> b.x_A5.round(3).tolist()[0], reason_names(b.reason[1])
+    (66.411, ['reach_A', 'reach_B'])
+    """
     arrays = _core.ik_batch(design, as_pairs("points", points), check_limits, _columns(out, IKBatch))
     return out if out is not None else IKBatch(*arrays)
 
@@ -154,7 +259,39 @@ def fk_batch(
     check_limits: bool = True,
     out: FKBatch | None = None,
 ) -> FKBatch:
-    """Forward kinematics of an (N, 2) array of (x_A5, x_B5), mm; ``out`` as for :func:`ik_batch`."""
+    """Forward kinematics of many slider pairs at once (eqs. 17–18).
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    joints : array_like, shape (N, 2)
+        Rows of (x_A5, x_B5), mm.
+    mode : {"up", "down"}, default "up"
+        The assembly mode, as for :func:`fk`.
+    check_limits : bool, default True
+        As for :func:`fk`.
+    out : FKBatch, optional
+        As for :func:`ik_batch`.
+
+    Returns
+    -------
+    FKBatch
+        ``x_P``, ``y_P`` (mm), ``theta1``, ``theta2`` (rad), each (N,), NaN where ``reason`` is
+        not 0.
+
+    Raises
+    ------
+    ValueError
+        When ``joints`` is not (N, 2) or not finite, or ``mode`` is unknown.
+
+    Examples
+    --------
+    >>> d = Design.paper()
+    >>> s = ik(d, 110.0, 90.0)
+    >>> fk_batch(d, [[s.x_A5, s.x_B5]]).y_P.round(9).tolist()
+    [90.0]
+    """
     arrays = _core.fk_batch(design, as_pairs("joints", joints), mode, check_limits, _columns(out, FKBatch))
     return out if out is not None else FKBatch(*arrays)
 
@@ -169,30 +306,118 @@ def _columns(out: _Batch | None, kind: type[_Batch]) -> tuple[Any, ...] | None:
 
 
 def jacobians(design: Design, x_P: float, y_P: float) -> Jacobians:
-    """The Jacobians of eqs. 19–20 at a point (joint limits not applied)."""
+    """The Jacobians of eqs. 19–20 at a point (joint limits not applied).
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    Jacobians
+        J_Q, J_X (2, 2) as printed in eq. 19 (mm) and J = −J_Q⁻¹ J_X (mm/mm).
+
+    Raises
+    ------
+    UnreachableError
+        When a limb cannot reach the point.
+    ValueError
+        At a type-I singularity (J_Q singular: J undefined).
+
+    Examples
+    --------
+    >>> jacobians(Design.paper(), 97.5, 80.0).J.round(4).tolist()
+    [[1.0, 1.3333], [1.0, -1.3333]]
+    """
     return Jacobians(*_core.jacobians(design, float(x_P), float(y_P)))
 
 
 def singularity(design: Design, x_P: float, y_P: float, *, tol: float = 1e-9) -> Singularity:
-    """Classifies the pose at (x_P, y_P) by Sec. IV-A and Fig. 9."""
+    """Classifies the pose at a point by Sec. IV-A and Fig. 9 (joint limits not applied).
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_P, y_P : float
+        The platform point (mm).
+    tol : float, default 1e-9
+        The absolute tolerance on the normalised conditions.
+
+    Returns
+    -------
+    Singularity
+        The kind, the cases of Fig. 9, the normalised determinants and the margin.
+
+    Raises
+    ------
+    UnreachableError
+        When a limb cannot reach the point.
+
+    Examples
+    --------
+    >>> d = Design.paper()
+    >>> singularity(d, 97.5, 80.0).kind, singularity(d, 97.5, 0.0).kind
+    ('none', 'type II')
+    """
     return Singularity(*_core.singularity(design, float(x_P), float(y_P), tol))
 
 
 def classify_singularity(
     L2: float, L4: float, theta1: float, theta2: float, *, tol: float = 1e-9
 ) -> Singularity:
-    """Classifies a configuration given by rod lengths (0 allowed: Fig. 9(f–h)) and angles."""
+    """Classifies a configuration given by its rod lengths and angles (Sec. IV-A, Fig. 9).
+
+    Parameters
+    ----------
+    L2, L4 : float
+        The rod lengths (mm); 0 is allowed (Fig. 9(f–h)).
+    theta1, theta2 : float
+        The rod angles from the rail (rad).
+    tol : float, default 1e-9
+        The absolute tolerance on the normalised conditions.
+
+    Returns
+    -------
+    Singularity
+        As :func:`singularity` gives it.
+
+    Raises
+    ------
+    ValueError
+        When a length is negative or a value is not finite.
+
+    Examples
+    --------
+    >>> import math
+    >>> s = classify_singularity(80.0, 80.0, math.pi / 2, math.pi / 2)
+    >>> s.kind, s.cases
+    ('combined', 'abi')
+    """
     return Singularity(*_core.classify_singularity(L2, L4, theta1, theta2, tol))
 
 
 @dataclass(frozen=True)
 class RodClearance(Result):
-    """Rod interference at a pose (Sec. IV-B, eqs. 21–22), mm.
+    """Rod interference at a pose (Sec. IV-B, eqs. 21–22).
 
-    ``distance``: the smallest axis distance between a rod of limb A and one of limb B in the same
-    plane (capsules of the rod diameter touch below it; inf when the limbs lie in different
-    planes); ``eq22``: the paper's |A4B2|; ``rods``: (2 limbs, 3 rods, 2 ends, xy) — the sloped
-    rods A1A2, A3A4 and the top bar A2A4, then B1B2, B3B4, B2B4; ``rod_diameter``: the design's."""
+    Attributes
+    ----------
+    distance : float
+        The smallest axis distance (mm) between a rod of limb A and one of limb B in the same
+        plane (capsules of the rod diameter touch below it; inf when the limbs lie in different
+        planes).
+    eq22 : float
+        The paper's |A4B2| (mm).
+    rods : ndarray, shape (2, 3, 2, 2)
+        (limb, rod, end, xy), mm: the sloped rods A1A2, A3A4 and the top bar A2A4, then B1B2,
+        B3B4, B2B4.
+    rod_diameter : float
+        The design's rod diameter (mm).
+    """
 
     distance: float
     eq22: float
@@ -206,7 +431,31 @@ class RodClearance(Result):
 
 
 def rod_clearance(design: Design, x_P: float, y_P: float) -> RodClearance:
-    """The interference measures of the pose at (x_P, y_P) (joint limits not applied)."""
+    """The rod interference measures of the pose at a point (eqs. 21–22; limits not applied).
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    RodClearance
+        The closest rod distance, eq. 22's |A4B2| and the rods (mm).
+
+    Raises
+    ------
+    UnreachableError
+        When a limb cannot reach the point.
+
+    Examples
+    --------
+    >>> r = rod_clearance(Design.paper(), 97.5, 80.0)  # the limbs lie in two planes
+    >>> r.distance, r.eq22, r.interferes
+    (inf, 45.0, False)
+    """
     distance, eq22 = _core.interference(design, float(x_P), float(y_P))
     return RodClearance(distance, eq22, _core.rod_segments(design, float(x_P), float(y_P)),
                         design.rod_diameter)
@@ -214,9 +463,16 @@ def rod_clearance(design: Design, x_P: float, y_P: float) -> RodClearance:
 
 @dataclass(frozen=True)
 class JacobiansBatch(_Batch):
-    """:func:`jacobians` of N points: J_Q, J_X, J of shape (N, 2, 2); NaN where ``reason != 0``
-    (a limb cannot reach, or :data:`REASON_SINGULAR` at a type-I singularity, where J is
-    undefined)."""
+    """:func:`jacobians` of N points.
+
+    Attributes
+    ----------
+    J_Q, J_X, J : ndarray, shape (N, 2, 2)
+        As in :class:`Jacobians`; NaN where ``reason != 0``.
+    reason : ndarray of uint32, shape (N,)
+        The reach bits where a limb cannot reach, or :data:`REASON_SINGULAR` at a type-I
+        singularity (J undefined).
+    """
 
     J_Q: FloatArray
     J_X: FloatArray
@@ -226,9 +482,17 @@ class JacobiansBatch(_Batch):
 
 @dataclass(frozen=True)
 class SingularityBatch(_Determinants, _Batch):
-    """:func:`singularity` of N points, arrays of shape (N,). ``kind`` and ``cases`` are strings
-    as in :class:`Singularity` ("" where ``reason != 0``); the numbers are NaN there. A singular
-    pose is a value here, not a failure: ``reason`` holds only the reach bits."""
+    """:func:`singularity` of N points; a singular pose is a value here, not a failure.
+
+    Attributes
+    ----------
+    kind, cases : ndarray of str, shape (N,)
+        As in :class:`Singularity`; "" where ``reason != 0``.
+    det_JQ_normalised, det_JX_normalised, margin : ndarray, shape (N,)
+        As in :class:`Singularity`; NaN where ``reason != 0``.
+    reason : ndarray of uint32, shape (N,)
+        The reach bits only.
+    """
 
     kind: npt.NDArray[np.str_]
     cases: npt.NDArray[np.str_]
@@ -240,8 +504,19 @@ class SingularityBatch(_Determinants, _Batch):
 
 @dataclass(frozen=True)
 class RodClearanceBatch(_Batch):
-    """:func:`rod_clearance` of N points (mm): ``distance`` and ``eq22`` of shape (N,), ``rods``
-    of shape (N, 2, 3, 2, 2); NaN where ``reason != 0`` (a limb cannot reach)."""
+    """:func:`rod_clearance` of N points.
+
+    Attributes
+    ----------
+    distance, eq22 : ndarray, shape (N,)
+        As in :class:`RodClearance` (mm); NaN where ``reason != 0``.
+    rods : ndarray, shape (N, 2, 3, 2, 2)
+        As in :class:`RodClearance` (mm).
+    rod_diameter : float
+        The design's rod diameter (mm).
+    reason : ndarray of uint32, shape (N,)
+        The reach bits where a limb cannot reach.
+    """
 
     distance: FloatArray
     eq22: FloatArray
@@ -257,9 +532,28 @@ class RodClearanceBatch(_Batch):
 
 
 def jacobians_batch(design: Design, points: Any) -> JacobiansBatch:
-    """:func:`jacobians` at each row of an (N, 2) array of (x_P, y_P), mm; equal to the scalar
-    call to the bit where that returns. Parallel and GIL-free when large; joint limits not applied.
+    """:func:`jacobians` at each of N points; equal to the scalar call to the bit where that
+    returns. Parallel and without the GIL when large; joint limits not applied.
 
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm.
+
+    Returns
+    -------
+    JacobiansBatch
+        J_Q, J_X, J (N, 2, 2) and the reason (N,).
+
+    Raises
+    ------
+    ValueError
+        When ``points`` is not (N, 2), holds a NaN or lies beyond ±1e12 mm.
+
+    Examples
+    --------
     >>> b = jacobians_batch(Design.paper(), [[97.5, 80.0], [97.5, 100.0]])  # y_P = L2: type I
     >>> b.J.shape, b.reason.tolist() == [0, REASON_SINGULAR]
     ((2, 2, 2), True)
@@ -268,8 +562,29 @@ def jacobians_batch(design: Design, points: Any) -> JacobiansBatch:
 
 
 def singularity_batch(design: Design, points: Any, *, tol: float = 1e-9) -> SingularityBatch:
-    """:func:`singularity` at each row of an (N, 2) array of (x_P, y_P), mm.
+    """:func:`singularity` at each of N points.
 
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm.
+    tol : float, default 1e-9
+        As for :func:`singularity`.
+
+    Returns
+    -------
+    SingularityBatch
+        The kinds, cases, normalised determinants and margins (N,), and the reason (N,).
+
+    Raises
+    ------
+    ValueError
+        As for :func:`jacobians_batch`.
+
+    Examples
+    --------
     >>> singularity_batch(Design.paper(), [[97.5, 80.0], [97.5, 0.0]]).kind.tolist()
     ['none', 'type II']
     """
@@ -286,8 +601,27 @@ def singularity_batch(design: Design, points: Any, *, tol: float = 1e-9) -> Sing
 
 
 def rod_clearance_batch(design: Design, points: Any) -> RodClearanceBatch:
-    """:func:`rod_clearance` at each row of an (N, 2) array of (x_P, y_P), mm.
+    """:func:`rod_clearance` at each of N points.
 
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    points : array_like, shape (N, 2)
+        Rows of (x_P, y_P), mm.
+
+    Returns
+    -------
+    RodClearanceBatch
+        The distances and eq. 22 values (N,), the rods (N, 2, 3, 2, 2), and the reason (N,).
+
+    Raises
+    ------
+    ValueError
+        As for :func:`jacobians_batch`.
+
+    Examples
+    --------
     >>> b = rod_clearance_batch(Design.paper(), [[97.5, 80.0]])
     >>> b.rods.shape, bool(b.interferes[0])
     ((1, 2, 3, 2, 2), False)
@@ -301,7 +635,23 @@ _CASES = "abcdefghi"
 
 
 def reason_names(code: int) -> list[str]:
-    """The constraint names of the bits set in a reason code."""
+    """The constraint names of the bits set in a reason code.
+
+    Parameters
+    ----------
+    code : int
+        A reason code (bits of :data:`REASON_BITS`, and :data:`REASON_SINGULAR`).
+
+    Returns
+    -------
+    list of str
+        The names, in bit order.
+
+    Examples
+    --------
+    >>> reason_names(REASON_BITS["reach_A"] | REASON_BITS["theta2"])
+    ['reach_A', 'theta2']
+    """
     return _core.reason_names(int(code))
 
 

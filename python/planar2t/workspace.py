@@ -36,8 +36,35 @@ def design_grid(
     y_anchor: float = 0.0,
     y_max: float | None = None,
 ) -> Grid:
-    """A grid covering every pose the design can reach: x_P ∈ [0, L1], 0 ≤ y_P ≤ min(L2, L4)
-    (or ``y_max``). The default anchor puts x_P on half-integers, as the paper's grid does."""
+    """A grid covering every pose the design can reach: x_P ∈ [0, L1], 0 ≤ y_P ≤ min(L2, L4).
+
+    Parameters
+    ----------
+    design : Design
+        The robot's dimensions (mm).
+    step : float, default 1.0
+        The node spacing (mm).
+    x_anchor, y_anchor : float, default 0.5 and 0.0
+        Nodes lie at anchor + k·step (mm); 0.5 puts x_P on half-integers, as the paper's grid.
+    y_max : float, optional
+        A cap on y_P (mm); the paper's global indices use 95 (ERRATA 8).
+
+    Returns
+    -------
+    Grid
+        The grid.
+
+    Raises
+    ------
+    ValueError
+        When ``step`` is not > 0, ``y_max`` is not a finite number > 0, or the grid is too large.
+
+    Examples
+    --------
+    >>> g = design_grid(Design.paper())
+    >>> g.shape, g.step  # (rows, columns)
+    ((101, 195), 1.0)
+    """
     d = _design_arg(design)
     top = min(d.L2, d.L4)
     if y_max is not None:
@@ -73,10 +100,20 @@ def _grid_arg(grid: Any) -> Grid:
 
 @dataclass(frozen=True)
 class Workspace(Result):
-    """A grid search: per-node reason codes and maps of shape (ny, nx), NaN off the workspace.
+    """A grid search (Sec. IV-B): per-node reason codes and maps, NaN off the workspace.
 
-    ``maps`` holds x_A5, x_B5, theta1, theta2 and, when indices were asked, LCI, LECI, LEC_Tx,
-    LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx and the singularity margin.
+    Attributes
+    ----------
+    design : Design
+        The design searched.
+    grid : Grid
+        The grid searched, of ny rows and nx columns.
+    reason : ndarray of uint32, shape (ny, nx)
+        0 on workspace nodes, else the bits of :data:`planar2t.REASON_BITS` that fail.
+    maps : dict of str to ndarray, shape (ny, nx)
+        The fields asked for, by key (:data:`MAP_FIELDS`): x_A5, x_B5 (mm), theta1, theta2 (rad)
+        and the local indices LCI, LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx and
+        the singularity margin (dimensionless).
     """
 
     design: Design
@@ -123,7 +160,13 @@ class Workspace(Result):
         return np.column_stack([self.x[ii], self.y[jj]])
 
     def reason_counts(self) -> dict[str, int]:
-        """How many nodes fail each constraint (a node may fail several)."""
+        """How many nodes fail each constraint (a node may fail several).
+
+        Returns
+        -------
+        dict of str to int
+            Node counts by the constraint names of :data:`planar2t.REASON_BITS`.
+        """
         return {
             name: int(np.count_nonzero(self.reason & bit))
             for name, bit in _core.REASON_BITS.items()
@@ -139,11 +182,45 @@ def workspace(
     norm: Norm = "spectral",
     path: Path = "rows",
 ) -> Workspace:
-    """Searches a grid (default: :func:`design_grid`) for the workspace of a design (default: the
-    paper's prototype) and, with ``indices``, maps the local indices on it. ``fields`` names the
-    maps to fill (from :data:`MAP_FIELDS`; it overrides ``indices``): the maps are memory-bound,
-    so asking for fewer is faster. ``path="nodes"`` evaluates every node on its own instead of
-    using the row structure (same result)."""
+    """Searches a grid for the workspace of a design and maps the local indices on it.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The robot's dimensions (mm); default the paper's prototype.
+    grid : Grid, optional
+        Default :func:`design_grid` of the design.
+    indices : bool, default True
+        Map the local indices too, not only the joints.
+    fields : str or sequence of str, optional
+        The maps to fill, from :data:`MAP_FIELDS`; overrides ``indices``. The maps are
+        memory-bound, so asking for fewer is faster.
+    norm : {"spectral", "frobenius"}, default "spectral"
+        The norm of LECI (eq. 31, ERRATA 6).
+    path : {"rows", "nodes"}, default "rows"
+        "rows" uses the row structure (at fixed y_P the mechanism translates rigidly with x_P);
+        "nodes" evaluates every node on its own (same result, for checking).
+
+    Returns
+    -------
+    Workspace
+        The reason codes and the maps, (ny, nx).
+
+    Raises
+    ------
+    ValueError
+        For an unknown field, norm or path.
+    TypeError
+        When ``design`` or ``grid`` is of the wrong type.
+    MemoryError
+        When the maps do not fit in memory (the message says how many bytes).
+
+    Examples
+    --------
+    >>> w = workspace(Design.paper(), design_grid(Design.paper(), step=2.0), fields="LCI")
+    >>> w.poses, w.area_mm2, list(w.maps)
+    (304, 1216.0, ['LCI'])
+    """
     d = _design_arg(design)
     g = design_grid(d) if grid is None else _grid_arg(grid)
     if isinstance(fields, str):  # one field named, not its letters
@@ -253,8 +330,38 @@ def global_indices(
     path: Path = "rows",
 ) -> GlobalIndices:
     """GEC, GEP, GER per DOF and the workspace figures, as a streaming reduction (no per-node
-    arrays). Defaults: the paper's prototype on :meth:`Grid.paper`, which reproduces the
-    published 1.8565, 0.8336, 1.7093 (Tx) and 1.1585, 0.5305, 0.6606 (Ty)."""
+    arrays).
+
+    Parameters
+    ----------
+    design : Design, optional
+        Default the paper's prototype.
+    grid : Grid, optional
+        Default :meth:`Grid.paper`, which reproduces the published 1.8565, 0.8336, 1.7093 (Tx)
+        and 1.1585, 0.5305, 0.6606 (Ty) of Sec. IV-D.
+    norm : {"spectral", "frobenius"}, default "spectral"
+        The norm of LECI.
+    path : {"rows", "nodes"}, default "rows"
+        As for :func:`workspace`.
+
+    Returns
+    -------
+    GlobalIndices
+        The means over the workspace nodes (eqs. 35–37).
+
+    Raises
+    ------
+    ValueError
+        For an unknown norm or path, or a node reduction of more than 1e12 nodes.
+    TypeError
+        When ``design`` or ``grid`` is of the wrong type.
+
+    Examples
+    --------
+    >>> gi = global_indices()
+    >>> gi.poses, round(gi.GEC_Tx, 4), round(gi.GER_TyTx, 4)
+    (1059, 1.8565, 0.6606)
+    """
     d = _design_arg(design)
     g = Grid.paper() if grid is None else _grid_arg(grid)
     r = _core.global_indices_of(d, g, norm, path)
@@ -267,7 +374,15 @@ def global_indices(
 
 @dataclass(frozen=True)
 class ExactWorkspace(Result):
-    """The continuous workspace: Y bounds (mm) and area (mm²) without a grid."""
+    """The continuous workspace, without a grid.
+
+    Attributes
+    ----------
+    y_range : (float, float)
+        The lowest and highest y_P of the workspace (mm).
+    area_mm2 : float
+        Its area (mm²).
+    """
 
     y_range: tuple[float, float]
     area_mm2: float
@@ -276,8 +391,32 @@ class ExactWorkspace(Result):
 def exact_workspace(
     design: Design | None = None, *, y_max: float | None = None
 ) -> ExactWorkspace | None:
-    """Y bounds by bisection and area by adaptive quadrature of the row widths; the grid area
-    approaches it as the step shrinks. None when the design has no workspace."""
+    """The workspace's Y bounds by bisection and its area by adaptive quadrature of the row
+    widths; the grid area approaches it as the step shrinks.
+
+    Parameters
+    ----------
+    design : Design, optional
+        Default the paper's prototype.
+    y_max : float, optional
+        A cap on y_P (mm).
+
+    Returns
+    -------
+    ExactWorkspace or None
+        None when the design has no workspace.
+
+    Raises
+    ------
+    ValueError
+        When ``y_max`` is not > 0.
+
+    Examples
+    --------
+    >>> e = exact_workspace()
+    >>> [round(y, 3) for y in e.y_range], round(e.area_mm2, 1)
+    ([66.144, 97.436], 1251.1)
+    """
     d = _design_arg(design)
     r = _core.exact_workspace_of(d, None if y_max is None else _real("y_max", y_max))
     return None if r is None else ExactWorkspace((r[0][0], r[0][1]), r[1])
