@@ -62,8 +62,34 @@ def _pair(where: str, v: Any) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class Joint:
-    """One joint: ``type`` P, R or Pa; ``angle`` (P's direction, rad), ``rod`` and ``half_bar``
-    (Pa, mm), ``offset`` (the link after it, mm), ``range`` (its limits, mm or rad)."""
+    """One joint of a limb: a slider (P), a revolute (R) or a parallelogram (Pa).
+
+    The values are checked when a :class:`Mechanism` is built, not here.
+
+    Attributes
+    ----------
+    type : {"P", "R", "Pa"}
+        The joint's kind. Its variable q is the slide (P, mm), the turn of the frame (R, rad) or
+        the rods' angle (Pa, rad).
+    range : tuple of float, default (−π, π)
+        The limits (low, high) of q: mm for P, rad for R and Pa.
+    angle : float, default 0.0
+        P only: the slide's direction in the frame before the joint (rad); the frame moves by
+        q·(cos angle, sin angle).
+    rod : float, default 0.0
+        Pa only: the rods' length ℓ (mm); the frame moves by ℓ·(cos q, sin q).
+    half_bar : float, default 0.0
+        Pa only: the half length of the two bars (mm); the rods sit at ±half_bar from the bar's
+        centre (for the interference check).
+    offset : tuple of float, default (0.0, 0.0)
+        The link after the joint, (x, y) in the frame's axes after it (mm).
+
+    Examples
+    --------
+    >>> j = Joint("Pa", range=(0.1, 1.5), rod=100.0, half_bar=22.5)
+    >>> j.type, j.rod, j.offset
+    ('Pa', 100.0, (0.0, 0.0))
+    """
 
     type: JointType
     range: tuple[float, float] = (-math.pi, math.pi)
@@ -73,6 +99,19 @@ class Joint:
     offset: tuple[float, float] = (0.0, 0.0)
 
     def to_dict(self) -> dict[str, Any]:
+        """The joint as a ``[[limbs.joints]]`` table of :func:`mechanism_to_toml`.
+
+        Returns
+        -------
+        dict
+            ``type`` and ``range``; ``angle`` for P, ``rod`` and ``half_bar`` for Pa; ``offset``
+            when it is not (0, 0).
+
+        Examples
+        --------
+        >>> Joint("P", range=(0.0, 50.0)).to_dict()
+        {'type': 'P', 'range': [0.0, 50.0], 'angle': 0.0}
+        """
         d: dict[str, Any] = {"type": self.type, "range": list(self.range)}
         if self.type == "P":
             d["angle"] = self.angle
@@ -95,7 +134,39 @@ class Joint:
 
 @dataclass(frozen=True)
 class Limb:
-    """One limb: its joints base to platform and where it sits (see the module's docstring)."""
+    """One limb: a serial chain of 1 to 3 joints from its base to the platform.
+
+    The frame starts at ``base`` with orientation 0 and the chain closes at P + ``attach`` (see
+    the module's docstring). The values are checked when a :class:`Mechanism` is built.
+
+    Attributes
+    ----------
+    joints : tuple of Joint
+        The joints, base to platform (1 to 3).
+    base : tuple of float, default (0.0, 0.0)
+        Where the chain starts, (x, y) (mm).
+    attach : tuple of float, default (0.0, 0.0)
+        Where the chain meets the platform, (x, y) from P (mm).
+    actuated : int, default 0
+        The index in ``joints`` of the actuated joint.
+    locked : tuple of (int, float), optional
+        (joint index, value): a passive joint held at a value (mm or rad), the rule for a 3-joint
+        limb without R, whose idle DOF the engine refuses to leave unresolved.
+    branch : {1, -1}, default 1
+        The sign of det of the limb's Jacobian over its free joints: the IK's working branch
+        (the 2-PPa: θ1 acute is +1, θ2 obtuse −1).
+    plane : int, default 0
+        The layer along Z of the limb's rods: rods of the two limbs touch only in one plane.
+    carriage : float, default 0.0
+        Half length of the limb's footprint on the rail (mm), for the base-collision check
+        (for the 2-PPa Sec. IV-B's |x_B5 − x_A5| ≥ L3 + L5).
+
+    Examples
+    --------
+    >>> a = Mechanism.from_design(Design.paper()).limbs[0]
+    >>> a.letters, a.actuated, a.branch, a.carriage
+    ('PPa', 0, 1, 22.5)
+    """
 
     joints: tuple[Joint, ...]
     base: tuple[float, float] = (0.0, 0.0)
@@ -104,15 +175,34 @@ class Limb:
     locked: tuple[int, float] | None = None
     branch: int = 1
     plane: int = 0
-    #: Half length of the limb's footprint on the rail (mm), for the base-collision check.
     carriage: float = 0.0
 
     @property
     def letters(self) -> str:
-        """The joints in chain order, e.g. ``"PPa"``."""
+        """The joints' types in chain order.
+
+        Examples
+        --------
+        >>> Limb((Joint("R"), Joint("Pa", rod=50.0))).letters
+        'RPa'
+        """
         return "".join(j.type for j in self.joints)
 
     def to_dict(self) -> dict[str, Any]:
+        """The limb as a ``[[limbs]]`` table of :func:`mechanism_to_toml`.
+
+        Returns
+        -------
+        dict
+            Every field, the pairs as lists and ``joints`` as :meth:`Joint.to_dict` tables;
+            ``locked`` only when set.
+
+        Examples
+        --------
+        >>> d = Limb((Joint("R"), Joint("Pa", rod=50.0))).to_dict()
+        >>> d["branch"], [j["type"] for j in d["joints"]]
+        (1, ['R', 'Pa'])
+        """
         d: dict[str, Any] = {
             "base": list(self.base),
             "attach": list(self.attach),
@@ -141,11 +231,39 @@ class Limb:
 
 @dataclass(frozen=True)
 class Mechanism:
-    """A two-limb planar mechanism (limb A is the left one), validated on construction by the
-    core: a bad value raises ValueError naming the limb, the joint and the parameter.
+    """A two-limb planar mechanism, validated on construction by the core.
 
-    ``error_sources`` names the error model's columns as combinations of the uniform sources
-    (:attr:`uniform_sources`); None keeps the uniform ones.
+    Parameters
+    ----------
+    name : str
+        The mechanism's name, e.g. ``"PPa-PPa"``.
+    limbs : tuple of (Limb, Limb)
+        Limb A (the left one), then limb B.
+    rod_diameter : float, default 4.0
+        The rods' diameter (mm), for the interference check (eq. 21).
+    error_sources : tuple of (str, tuple of (int, float)), optional
+        The error model's columns, each a name and its combination of the uniform sources as
+        (index in :attr:`uniform_sources`, weight) terms; None keeps the uniform sources.
+
+    Attributes
+    ----------
+    core : planar2t._core.Mechanism
+        The core's validated mechanism, which every analysis calls.
+
+    Raises
+    ------
+    ValueError
+        A bad value, naming the limb, the joint and the parameter.
+
+    Examples
+    --------
+    >>> m = Mechanism.from_design(Design.paper())
+    >>> m.name, [lb.letters for lb in m.limbs], m.rod_diameter
+    ('PPa-PPa', ['PPa', 'PPa'], 4.0)
+    >>> Mechanism("one limb", m.limbs[:1])
+    Traceback (most recent call last):
+    ...
+    ValueError: limbs: 1 given, a mechanism has two limbs (A and B)
     """
 
     name: str
@@ -165,14 +283,51 @@ class Mechanism:
 
     @classmethod
     def from_design(cls, design: Design) -> Mechanism:
-        """The 2-PPa of a :class:`Design` (Fig. 8) in this description, with the paper's seven
-        error sources of eq. 39; every analysis equals the closed forms'. Built by the core
-        (``Mechanism::from_design``, the one place that maps a Design)."""
+        """The 2-PPa of a :class:`Design` (Fig. 8) in this description.
+
+        Each limb is a slider on the X axis (actuated, its stroke the range) and a parallelogram,
+        θ1 acute and θ2 obtuse (ERRATA 1); the error sources are the paper's seven of eq. 39.
+        Every analysis equals the closed forms'. Built by the core (``Mechanism::from_design``,
+        the one place that maps a Design).
+
+        Parameters
+        ----------
+        design : Design
+            The robot's dimensions (mm).
+
+        Returns
+        -------
+        Mechanism
+            The 2-PPa, named ``"PPa-PPa"``.
+
+        Examples
+        --------
+        >>> m = Mechanism.from_design(Design.paper())
+        >>> m.error_source_names
+        ['x_A5', 'x_B5', 'L2', 'L3', 'L4', 'L5', 'L6']
+        """
         return cls.from_core(_core.Mechanism.from_design(design))
 
     @classmethod
     def from_core(cls, core: _core.Mechanism) -> Mechanism:
-        """The description of a core mechanism."""
+        """The description of a core mechanism.
+
+        Parameters
+        ----------
+        core : planar2t._core.Mechanism
+            A mechanism of the core, e.g. :attr:`Mechanism.core`.
+
+        Returns
+        -------
+        Mechanism
+            Its limbs, joints, rod diameter and error sources as Python dataclasses.
+
+        Examples
+        --------
+        >>> m = Mechanism.from_design(Design.paper())
+        >>> Mechanism.from_core(m.core) == m
+        True
+        """
         name, limbs, rod_diameter, sources = core.to_args()
 
         def limb(args: Any) -> Limb:
@@ -194,27 +349,88 @@ class Mechanism:
 
     @property
     def error_source_names(self) -> list[str]:
-        """The columns of :func:`error_jacobian`."""
+        """The names of the columns of :func:`error_jacobian`.
+
+        Examples
+        --------
+        >>> Mechanism.from_design(Design.paper()).error_source_names[:3]
+        ['x_A5', 'x_B5', 'L2']
+        """
         return list(self.core.error_source_names)
 
     @property
     def uniform_sources(self) -> list[str]:
-        """The uniform error sources: the actuators, a locked joint, then per limb its base,
-        Pa rods, link offsets and attachment (one unit error each, mm; an angle as rod·δq)."""
+        """The names of the uniform error sources (one unit error each, mm).
+
+        The actuated joints, a locked joint's value, then per limb its base point, each Pa rod
+        length, each non-zero link offset and its attachment point; an angular joint enters as
+        ℓ·δq, the displacement at its rod's tip.
+
+        Examples
+        --------
+        >>> u = Mechanism.from_design(Design.paper()).uniform_sources
+        >>> len(u), u[:5]
+        (12, ['A.q0', 'B.q0', 'A.base_x', 'A.base_y', 'A.rod1'])
+        """
         return list(self.core.uniform_source_names)
 
     @property
     def has_rows(self) -> bool:
-        """True when both limbs are actuated by sliders on the rail: the row path applies."""
+        """True when both limbs are actuated by sliders on the rail: the row path applies.
+
+        Examples
+        --------
+        >>> Mechanism.from_design(Design.paper()).has_rows
+        True
+        """
         return bool(self.core.has_rows)
 
     def replace_limb(self, i: int, **changes: Any) -> Mechanism:
-        """A copy with limb ``i`` (0 = A) changed, e.g. ``branch=-1``."""
+        """A copy with some fields of one limb changed, validated anew.
+
+        Parameters
+        ----------
+        i : int
+            The limb: 0 for A, 1 for B.
+        **changes
+            :class:`Limb` fields and their new values, e.g. ``branch=-1``.
+
+        Returns
+        -------
+        Mechanism
+            The copy, with the same name, rod diameter and error sources.
+
+        Raises
+        ------
+        ValueError
+            A new value the core refuses, naming it.
+        TypeError
+            A name that is not a field of :class:`Limb`.
+
+        Examples
+        --------
+        >>> m = Mechanism.from_design(Design.paper())
+        >>> m.replace_limb(1, branch=1).limbs[1].branch
+        1
+        """
         limbs = list(self.limbs)
         limbs[i] = replace(limbs[i], **changes)
         return Mechanism(self.name, (limbs[0], limbs[1]), self.rod_diameter, self.error_sources)
 
     def to_dict(self) -> dict[str, Any]:
+        """The mechanism as plain data: the layout :func:`mechanism_from_mapping` reads.
+
+        Returns
+        -------
+        dict
+            ``name``, ``rod_diameter`` (mm) and ``limbs`` (two :meth:`Limb.to_dict` tables); the
+            error sources are not included.
+
+        Examples
+        --------
+        >>> sorted(Mechanism.from_design(Design.paper()).to_dict())
+        ['limbs', 'name', 'rod_diameter']
+        """
         d: dict[str, Any] = {"name": self.name, "rod_diameter": self.rod_diameter}
         d["limbs"] = [lb.to_dict() for lb in self.limbs]
         return d
