@@ -521,8 +521,38 @@ def _limb_from(where: str, v: Any) -> Limb:
 
 
 def mechanism_from_mapping(values: Mapping[str, Any], source: str = "mechanism") -> Mechanism:
-    """A :class:`Mechanism` from plain data (the TOML layout of :func:`mechanism_to_toml`);
-    ``source`` names it in errors."""
+    """A :class:`Mechanism` from plain data: the layout of :meth:`Mechanism.to_dict` and TOML.
+
+    Parameters
+    ----------
+    values : Mapping
+        ``limbs`` (a list of two limb tables, A then B, with the keys of :class:`Limb` and their
+        ``joints`` tables with the keys of :class:`Joint`), ``name`` (default the limbs' letters,
+        e.g. ``"PPa-PPa"``), ``rod_diameter`` (mm, default 4.0) and an ignored ``description``.
+    source : str, default "mechanism"
+        What to call the data in error messages, e.g. a file's name.
+
+    Returns
+    -------
+    Mechanism
+        The mechanism, with the uniform error sources.
+
+    Raises
+    ------
+    ValueError
+        Starting with ``source``: an unknown key, a value of the wrong type or one the core
+        refuses, naming it.
+
+    Examples
+    --------
+    >>> m = Mechanism.from_design(Design.paper())
+    >>> mechanism_from_mapping(m.to_dict()).limbs == m.limbs
+    True
+    >>> mechanism_from_mapping({"limbs": []}, source="demo")
+    Traceback (most recent call last):
+    ...
+    ValueError: demo: limbs = []: must be a list of two limb tables (A, B)
+    """
     try:
         _unknown(source, values, {"name", "rod_diameter", "limbs", "description"})
         limbs = values.get("limbs")
@@ -539,8 +569,34 @@ def mechanism_from_mapping(values: Mapping[str, Any], source: str = "mechanism")
 
 
 def load_mechanism(path: str | Path) -> Mechanism:
-    """Reads a mechanism from a TOML file (see :func:`mechanism_to_toml`): a regular file of at
-    most 1 MiB, every failure a ValueError naming the file (as for design files)."""
+    """Reads a mechanism from a TOML file in the layout of :func:`mechanism_to_toml`.
+
+    Parameters
+    ----------
+    path : str or Path
+        A regular file of at most 1 MiB.
+
+    Returns
+    -------
+    Mechanism
+        The mechanism, with the uniform error sources.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, as for design files: it cannot be read, is not TOML or holds a bad
+        value (see :func:`mechanism_from_mapping`).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> m = Mechanism.from_design(Design.paper())
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     path = os.path.join(d, "2ppa.toml")
+    ...     save_mechanism(m, path)
+    ...     load_mechanism(path).limbs == m.limbs
+    True
+    """
     from ._files import read_toml
 
     values, source = read_toml(path, "mechanism file")
@@ -558,8 +614,28 @@ def _toml(v: Any) -> str:
 
 
 def mechanism_to_toml(m: Mechanism) -> str:
-    """The TOML text of a mechanism; :func:`load_mechanism` reads it back to an equal one
-    (error sources other than the uniform ones are not written)."""
+    """The TOML text of a mechanism, lengths in mm and angles in rad.
+
+    :func:`load_mechanism` reads it back to an equal one, save for the error sources: only the
+    uniform ones come back.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+
+    Returns
+    -------
+    str
+        ``name`` and ``rod_diameter``, then a ``[[limbs]]`` table per limb, each followed by its
+        ``[[limbs.joints]]`` tables.
+
+    Examples
+    --------
+    >>> text = mechanism_to_toml(Mechanism.from_design(Design.paper()))
+    >>> text.splitlines()[1], text.count("[[limbs.joints]]")
+    ('name = "PPa-PPa"', 4)
+    """
     d = m.to_dict()
     lines = ["# planar2t mechanism: lengths in mm, angles in rad", f"name = {_toml(d['name'])}"]
     lines.append(f"rod_diameter = {_toml(d['rod_diameter'])}")
@@ -572,7 +648,33 @@ def mechanism_to_toml(m: Mechanism) -> str:
 
 
 def save_mechanism(m: Mechanism, path: str | Path) -> None:
-    """Writes a mechanism to a TOML file."""
+    """Writes a mechanism to a TOML file (the text of :func:`mechanism_to_toml`).
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    path : str or Path
+        The file, replaced if it exists.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    OSError
+        When the file cannot be written.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     path = os.path.join(d, "2ppa.toml")
+    ...     save_mechanism(Mechanism.from_design(Design.paper()), path)
+    ...     load_mechanism(path).name
+    'PPa-PPa'
+    """
     Path(path).write_text(mechanism_to_toml(m), encoding="utf-8")
 
 
