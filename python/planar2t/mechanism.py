@@ -684,8 +684,25 @@ def save_mechanism(m: Mechanism, path: str | Path) -> None:
 
 @dataclass(frozen=True)
 class MechanismIK(Result):
-    """Every joint of both limbs for a platform point (mm or rad), and the limits it violates
-    (``reason`` 0: inside the workspace)."""
+    """:func:`ik` at a platform point: every joint of both limbs and the limits it violates.
+
+    Attributes
+    ----------
+    q_A, q_B : tuple of float
+        The joints of limb A and limb B in chain order (mm for P, rad for R and Pa; a locked
+        joint holds its value).
+    actuated : tuple of (float, float)
+        The actuated joint of A, then of B (mm or rad).
+    reason : int
+        0 inside the workspace, else the bits of :data:`REASON_BITS` the pose violates (joint
+        limits, base collision, interference).
+
+    Examples
+    --------
+    >>> s = ik(Mechanism.from_design(Design.paper()), 20.0, 5.0)
+    >>> s.reason, s.constraints
+    (52, ['actuator_A', 'passive_A', 'passive_B'])
+    """
 
     q_A: tuple[float, ...]
     q_B: tuple[float, ...]
@@ -694,14 +711,47 @@ class MechanismIK(Result):
 
     @property
     def constraints(self) -> list[str]:
-        """The names of the violated constraints."""
+        """The names of the violated constraints (:func:`reason_names` of ``reason``).
+
+        Examples
+        --------
+        >>> ik(Mechanism.from_design(Design.paper()), 110.0, 90.0).constraints
+        []
+        """
         return reason_names(self.reason)
 
 
 def ik(m: Mechanism, x_P: float, y_P: float) -> MechanismIK:
-    """Inverse kinematics on the working branches. Raises :class:`planar2t.UnreachableError`
-    when a limb has no root (Newton found none from any start); joint limits and collisions do
-    not raise but are reported in ``reason``."""
+    """Inverse kinematics on the limbs' working branches (``Limb.branch``), by Newton.
+
+    On the 2-PPa it equals the closed forms (eqs. 10, 13). Joint limits and collisions do not
+    raise but are reported in ``reason``.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    MechanismIK
+        Every joint of both limbs (mm or rad), the actuated ones and the reason code.
+
+    Raises
+    ------
+    UnreachableError
+        When a limb has no root on its working branch (Newton found none from any start).
+    ValueError
+        When ``x_P`` or ``y_P`` is not a finite number.
+
+    Examples
+    --------
+    >>> s = ik(Mechanism.from_design(Design.paper()), 110.0, 90.0)
+    >>> [round(q, 3) for q in s.actuated], s.reason  # x_A5, x_B5 of the closed forms
+    ([66.411, 153.589], 0)
+    """
     a, b, r = _core.mechanism_ik(m.core, float(x_P), float(y_P))
     act = (a[m.limbs[0].actuated], b[m.limbs[1].actuated])
     return MechanismIK(tuple(a), tuple(b), act, int(r))
@@ -709,15 +759,35 @@ def ik(m: Mechanism, x_P: float, y_P: float) -> MechanismIK:
 
 @dataclass(frozen=True)
 class MechanismIKBatch(Result):
-    """:func:`ik_batch` of N points: the actuated joints (N, 2) (mm or rad) and a reason code
-    (N,); NaN where a limb has no root or a constraint fails (``reason != 0``)."""
+    """:func:`ik_batch` of N points: the actuated joints and a reason code per point.
+
+    Attributes
+    ----------
+    actuated : ndarray, shape (N, 2)
+        The actuated joints of A and B (mm or rad); NaN where ``reason != 0``.
+    reason : ndarray of uint32, shape (N,)
+        0 where feasible, else the bits of :data:`REASON_BITS` that fail (a limb without a root
+        sets its reach bit).
+
+    Examples
+    --------
+    >>> b = ik_batch(Mechanism.from_design(Design.paper()), [[110.0, 90.0], [0.0, 500.0]])
+    >>> b.reason.tolist(), reason_names(int(b.reason[1]))
+    ([0, 3], ['reach_A', 'reach_B'])
+    """
 
     actuated: FloatArray
     reason: npt.NDArray[np.uint32]
 
     @property
     def ok(self) -> npt.NDArray[np.bool_]:
-        """True where the point is feasible."""
+        """True where the point is feasible, shape (N,).
+
+        Examples
+        --------
+        >>> ik_batch(Mechanism.from_design(Design.paper()), [[110.0, 90.0], [0.0, 500.0]]).ok.tolist()
+        [True, False]
+        """
         return self.reason == 0
 
     def __iter__(self) -> Any:
@@ -727,35 +797,65 @@ class MechanismIKBatch(Result):
 
 
 def ik_batch(m: Mechanism, points: Any) -> MechanismIKBatch:
-    """Batch IK on an (N, 2) array of platform points (mm), in parallel in Rust.
+    """Batch IK of N platform points, in parallel in Rust (as :func:`ik` per point).
 
     Parameters
     ----------
     m : Mechanism
         The mechanism.
     points : array_like, shape (N, 2)
-        Rows of (x_P, y_P), mm.
+        Rows of (x_P, y_P) (mm).
 
     Returns
     -------
     MechanismIKBatch
-        The actuated joints (N, 2) and a reason code per point.
+        The actuated joints (N, 2) (mm or rad), NaN where infeasible, and a reason code (N,).
+
+    Raises
+    ------
+    ValueError
+        When ``points`` is not of shape (N, 2).
 
     Examples
     --------
-    >>> import planar2t as p2t
-    >>> b = p2t.mechanism.ik_batch(p2t.family.mechanism("2-PPa"), [[97.5, 80.0]])
-    >>> b.actuated.shape, b.reason.tolist()
-    ((1, 2), [0])
+    >>> b = ik_batch(Mechanism.from_design(Design.paper()), [[110.0, 90.0]])
+    >>> b.actuated.shape, b.actuated.round(3).tolist(), b.reason.tolist()
+    ((1, 2), [[66.411, 153.589]], [0])
     """
     act, reason = _core.mechanism_ik_batch(m.core, as_pairs("points", points))
     return MechanismIKBatch(np.asarray(act), np.asarray(reason))
 
 
 def ik_branches(m: Mechanism, x_P: float, y_P: float) -> dict[tuple[int, int], MechanismIK]:
-    """The IK on every pair of limb branches that reaches the point: {(branch A, branch B):
-    solution}. The mechanism's own pair is its working mode; the others are the other
-    assemblies of the same platform point."""
+    """The IK on every pair of limb branches that reaches the point.
+
+    The mechanism's own pair is its working mode; the others are the other assemblies of the
+    same platform point.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    dict of (int, int) to MechanismIK
+        {(branch of A, branch of B): :func:`ik` with those branches}; a pair whose limbs do not
+        both reach the point is left out (empty: out of reach on every branch).
+
+    Raises
+    ------
+    ValueError
+        When ``x_P`` or ``y_P`` is not a finite number.
+
+    Examples
+    --------
+    >>> sols = ik_branches(Mechanism.from_design(Design.paper()), 110.0, 90.0)
+    >>> sorted(sols), [round(q, 3) for q in sols[(-1, 1)].actuated]
+    ([(-1, -1), (-1, 1), (1, -1), (1, 1)], [153.589, 66.411])
+    """
     out = {}
     for ba in (1, -1):
         for bb in (1, -1):
@@ -769,7 +869,21 @@ def ik_branches(m: Mechanism, x_P: float, y_P: float) -> dict[tuple[int, int], M
 
 @dataclass(frozen=True)
 class Assembly(Result):
-    """One solution of the forward kinematics."""
+    """One solution of the forward kinematics (:func:`fk`).
+
+    Attributes
+    ----------
+    x_P, y_P : float
+        The platform point (mm).
+    q_A, q_B : tuple of float
+        The joints of limb A and limb B in chain order (mm or rad).
+
+    Examples
+    --------
+    >>> up = fk(Mechanism.from_design(Design.paper()), 66.411, 153.589)[0]
+    >>> round(up.x_P, 2), round(up.y_P, 2)
+    (110.0, 90.0)
+    """
 
     x_P: float
     y_P: float
@@ -778,8 +892,32 @@ class Assembly(Result):
 
 
 def fk(m: Mechanism, q_A: float, q_B: float) -> list[Assembly]:
-    """Every assembly for the actuated joints, highest y_P first (the first is the 2-PPa's
-    "up" mode); empty when the mechanism does not assemble."""
+    """Forward kinematics: every assembly for the actuated joints, by Newton from fixed seeds.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    q_A, q_B : float
+        The actuated joints of limb A and limb B (mm for P, rad for R and Pa).
+
+    Returns
+    -------
+    list of Assembly
+        Highest y_P first (the first is the 2-PPa's "up" mode of eqs. 17–18); empty when the
+        mechanism does not assemble. Joint limits are not checked.
+
+    Raises
+    ------
+    ValueError
+        When ``q_A`` or ``q_B`` is not a finite number.
+
+    Examples
+    --------
+    >>> sols = fk(Mechanism.from_design(Design.paper()), 66.411, 153.589)
+    >>> [(round(s.x_P, 2), round(s.y_P, 2)) for s in sols]
+    [(110.0, 90.0), (110.0, -90.0)]
+    """
     return [
         Assembly(p[0], p[1], tuple(a), tuple(b))
         for p, a, b in _core.mechanism_fk(m.core, float(q_A), float(q_B))
@@ -788,9 +926,38 @@ def fk(m: Mechanism, q_A: float, q_B: float) -> list[Assembly]:
 
 @dataclass(frozen=True)
 class MechanismJacobians(Result):
-    """J_Q (its diagonal), J_X, J = −J_Q⁻¹ J_X (q̇ = J ẋ; an angular actuator's row times its
-    rod length, so that J is in mm/mm), LCI and the singularity margins:
-    Hadamard ratios of each limb's Jacobian (0: type I) and of J_X (0: type II)."""
+    """:func:`jacobians` at a pose: J_Q, J_X, J, LCI and the singularity margins.
+
+    J_Q q̇ + J_X ẋ = 0 (eqs. 19–20). Row i of J_X is the force part of limb i's actuation
+    wrench (the row of adj(J_i) of its actuated joint, J_i the limb's Jacobian over its free
+    joints) and J_Q = −diag(det J_A, det J_B); on the 2-PPa exactly eq. 19.
+
+    Attributes
+    ----------
+    J_Q : tuple of (float, float)
+        The diagonal of J_Q (in the units of det J_i: mm on the 2-PPa).
+    J_X : ndarray, shape (2, 2)
+        J_X, a row per limb (mm on the 2-PPa).
+    J : ndarray, shape (2, 2)
+        −J_Q⁻¹ J_X with q̇ = J ẋ; an angular actuator's row is multiplied by its rod's length, so
+        that J is in mm/mm.
+    LCI : float
+        ‖J‖_F² / |det J| (eq. 23); infinite at a singularity.
+    margin : float
+        The smallest of the three margins below, in [0, 1]: 0 at a singularity.
+    limb_margin : tuple of (float, float)
+        Hadamard's ratio (|det| over the columns' norms) of each limb's Jacobian: 0 at a type-I
+        singularity.
+    J_X_margin : float
+        Hadamard's ratio of J_X (|sin| of the angle between the actuation wrenches): 0 at a
+        type-II singularity.
+
+    Examples
+    --------
+    >>> j = jacobians(Mechanism.from_design(Design.paper()), 97.5, 0.0)
+    >>> j.limb_margin, j.J_X_margin < 1e-9, j.singularity
+    ((1.0, 1.0), True, 'type II')
+    """
 
     J_Q: tuple[float, float]
     J_X: FloatArray
@@ -802,7 +969,15 @@ class MechanismJacobians(Result):
 
     @property
     def singularity(self) -> str:
-        """``none``, ``type I``, ``type II`` or ``combined`` (margins below 1e-9)."""
+        """The class of the pose: ``"none"``, ``"type I"``, ``"type II"`` or ``"combined"``.
+
+        Type I where a limb's margin is at most 1e-9, type II where J_X's is, combined for both.
+
+        Examples
+        --------
+        >>> jacobians(Mechanism.from_design(Design.paper()), 110.0, 90.0).singularity
+        'none'
+        """
         t1 = min(self.limb_margin) <= 1e-9
         t2 = self.J_X_margin <= 1e-9
         return {(False, False): "none", (True, False): "type I", (False, True): "type II"}.get(
@@ -811,7 +986,38 @@ class MechanismJacobians(Result):
 
 
 def jacobians(m: Mechanism, x_P: float, y_P: float) -> MechanismJacobians:
-    """The Jacobians at a platform point, from the limbs' screws (eqs. 19–20 for any mechanism)."""
+    """The Jacobians at a platform point on the working branches, from the limbs' screws.
+
+    Eqs. 19–20 for any mechanism of the family; on the 2-PPa J_Q = diag(−η₁, −η₂) and
+    J_X = [[η₁, y_P], [η₂, y_P]] as in :func:`planar2t.jacobians`.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    MechanismJacobians
+        J_Q (its diagonal), J_X (2, 2), J (2, 2), LCI and the singularity margins.
+
+    Raises
+    ------
+    UnreachableError
+        When a limb has no root at the point (as :func:`ik`).
+    ValueError
+        When ``x_P`` or ``y_P`` is not a finite number.
+
+    Examples
+    --------
+    >>> j = jacobians(Mechanism.from_design(Design.paper()), 110.0, 90.0)
+    >>> [round(v, 3) for v in j.J_Q], j.J_X.round(3).tolist()  # η₁ = √(L2² − y_P²)
+    ([-43.589, 43.589], [[43.589, 90.0], [-43.589, 90.0]])
+    >>> round(j.LCI, 3)
+    2.549
+    """
     d = _core.mechanism_jacobians(m.core, float(x_P), float(y_P))
     return MechanismJacobians(
         J_Q=tuple(d["J_Q"]),
@@ -825,18 +1031,83 @@ def jacobians(m: Mechanism, x_P: float, y_P: float) -> MechanismJacobians:
 
 
 def error_jacobian(m: Mechanism, x_P: float, y_P: float) -> FloatArray:
-    """J_E (2 × sources, rows Tx and Ty; columns :attr:`Mechanism.error_source_names`): exact,
-    by implicit differentiation of the closure (eqs. 26–29)."""
+    """The error Jacobian J_E at a platform point: exact, by implicit differentiation of the
+    closure (eqs. 26–29).
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    ndarray, shape (2, n_sources)
+        Rows Tx and Ty; columns :attr:`Mechanism.error_source_names` (mm/mm). On the 2-PPa the
+        paper's seven sources of eq. 39, equal to :func:`planar2t.error_jacobian`.
+
+    Raises
+    ------
+    UnreachableError
+        When a limb has no root at the point (as :func:`ik`).
+    ValueError
+        At a type-II singularity (the error model has no inverse there), or when ``x_P`` or
+        ``y_P`` is not a finite number.
+
+    Examples
+    --------
+    >>> je = error_jacobian(Mechanism.from_design(Design.paper()), 97.5, 80.0)
+    >>> je.shape, je.round(3)[0].tolist()
+    ((2, 7), [0.5, 0.5, 0.833, 0.5, -0.833, -0.5, 0.0])
+    """
     return np.asarray(_core.mechanism_error_jacobian(m.core, float(x_P), float(y_P)))
 
 
 def reason_names(code: int) -> list[str]:
-    """The names of the bits set in a reason code (see :data:`REASON_BITS`)."""
+    """The names of the bits set in a reason code.
+
+    Parameters
+    ----------
+    code : int
+        A reason code of :func:`ik`, :func:`ik_batch` or :func:`workspace`.
+
+    Returns
+    -------
+    list of str
+        The keys of :data:`REASON_BITS` whose bit is set, in the order of their bits.
+
+    Examples
+    --------
+    >>> reason_names(0), reason_names(REASON_BITS["reach_A"] | REASON_BITS["base_collision"])
+    ([], ['reach_A', 'base_collision'])
+    """
     return [n for n, b in REASON_BITS.items() if code & b]
 
 
 def reason_text(code: int) -> str:
-    """A sentence per bit set in a reason code."""
+    """The reason code in words: a sentence per bit set, joined by "; ".
+
+    Parameters
+    ----------
+    code : int
+        A reason code of :func:`ik`, :func:`ik_batch` or :func:`workspace`.
+
+    Returns
+    -------
+    str
+        The sentences in the order of the bits; "" for 0.
+
+    Raises
+    ------
+    OverflowError
+        When ``code`` is not in [0, 2³²).
+
+    Examples
+    --------
+    >>> reason_text(REASON_BITS["actuator_A"])
+    "limb A's actuated joint outside its range"
+    """
     return str(_core.mechanism_reason_text(int(code)))
 
 
