@@ -1112,9 +1112,35 @@ def reason_text(code: int) -> str:
 
 
 def mechanism_grid(m: Mechanism, step: float = 1.0) -> Grid:
-    """A grid covering every point the limbs can reach above the base (y_P ≥ 0): the bases
-    widened by the longest limb's reach (rods, links and slider strokes); x_P on half-integer
-    multiples of ``step`` as in the paper's grid."""
+    """A grid covering every point the limbs can reach above the base (y_P ≥ 0).
+
+    The bases' X span widened on both sides, and their highest Y raised, by the longest limb's
+    reach (its Pa rods, link offsets, each slider's farthest limit and its attachment); x_P on
+    half-integer multiples of ``step``, as in the paper's grid.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    step : float, default 1.0
+        The node spacing (mm).
+
+    Returns
+    -------
+    Grid
+        x_P anchored at step/2, y_P at 0.
+
+    Raises
+    ------
+    ValueError
+        When ``step`` is not > 0.
+
+    Examples
+    --------
+    >>> g = mechanism_grid(Mechanism.from_design(Design.paper()), step=5.0)
+    >>> g.shape, float(g.x[0]), float(g.x[-1])  # (rows, columns); B's reach: stroke 172.5 + rod 100 mm
+    ((55, 110), -272.5, 272.5)
+    """
     reach = 0.0
     for lb in m.limbs:
         r = sum(
@@ -1136,7 +1162,27 @@ Norm = Literal["spectral", "frobenius"]
 
 @dataclass(frozen=True)
 class MechanismWorkspace(Result):
-    """A grid search: reason codes and maps (ny, nx) of :data:`FIELDS`, NaN off the workspace."""
+    """:func:`workspace`: the per-node reason codes and maps of a grid search.
+
+    Attributes
+    ----------
+    mechanism : Mechanism
+        The mechanism searched.
+    grid : Grid
+        The grid searched, of ny rows and nx columns.
+    reason : ndarray of uint32, shape (ny, nx)
+        0 on workspace nodes, else the bits of :data:`REASON_BITS` that fail.
+    maps : dict of str to ndarray, shape (ny, nx)
+        Every field of :data:`FIELDS` by key, NaN off the workspace: q_A, q_B (the actuated
+        joints, mm or rad), then LCI, LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx
+        and the singularity margin (dimensionless).
+
+    Examples
+    --------
+    >>> w = workspace(Mechanism.from_design(Design.paper()), Grid.paper())
+    >>> w.reason.shape == w.maps["LCI"].shape == w.grid.shape
+    True
+    """
 
     mechanism: Mechanism
     grid: Grid
@@ -1145,21 +1191,54 @@ class MechanismWorkspace(Result):
 
     @property
     def mask(self) -> npt.NDArray[np.bool_]:
-        """True on workspace nodes."""
+        """True on workspace nodes, shape (ny, nx).
+
+        Examples
+        --------
+        >>> w = workspace(Mechanism.from_design(Design.paper()), Grid.paper())
+        >>> bool(w.mask.any()), w.mask.shape == w.reason.shape
+        (True, True)
+        """
         return self.reason == 0
 
     @property
     def poses(self) -> int:
-        """The number of workspace nodes."""
+        """The number of workspace nodes (SODP).
+
+        Examples
+        --------
+        >>> workspace(Mechanism.from_design(Design.paper()), Grid.paper()).poses  # as the closed forms'
+        1059
+        """
         return int(np.count_nonzero(self.mask))
 
     @property
     def area_mm2(self) -> float:
-        """poses × step² (mm²)."""
+        """The workspace's area: poses × step² (mm²).
+
+        Examples
+        --------
+        >>> m = Mechanism.from_design(Design.paper())
+        >>> workspace(m, mechanism_grid(m, step=5.0)).area_mm2  # 50 nodes of 25 mm²
+        1250.0
+        """
         return self.poses * self.grid.step**2
 
     def reason_counts(self) -> dict[str, int]:
-        """How many nodes fail each constraint."""
+        """How many nodes fail each constraint.
+
+        Returns
+        -------
+        dict of str to int
+            For each key of :data:`REASON_BITS`, the nodes whose reason has that bit (a node
+            failing several constraints counts under each).
+
+        Examples
+        --------
+        >>> w = workspace(Mechanism.from_design(Design.paper()), Grid.paper())
+        >>> w.reason_counts()["order"], w.reason_counts()["interference"]
+        (0, 0)
+        """
         return {n: int(np.count_nonzero(self.reason & b)) for n, b in REASON_BITS.items()}
 
 
@@ -1175,9 +1254,39 @@ def _path(m: Mechanism, path: SearchPath | None) -> str:
 def workspace(
     m: Mechanism, grid: Grid | None = None, *, norm: Norm = "spectral", path: SearchPath | None = None
 ) -> MechanismWorkspace:
-    """Searches a grid (default :func:`mechanism_grid`) and maps the local indices. ``path``:
-    ``"rows"`` (one solve per row; only for mechanisms whose limbs both slide on the rail, the
-    default for them) or ``"nodes"`` (every node; same result)."""
+    """Searches a grid for the workspace and maps the actuated joints and the local indices.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    grid : Grid, optional
+        Default :func:`mechanism_grid` of ``m`` (1 mm).
+    norm : {"spectral", "frobenius"}, default "spectral"
+        The norm of LECI.
+    path : {"rows", "nodes"}, optional
+        ``"rows"``: one solve per row, only for mechanisms whose limbs both slide on the rail
+        (:attr:`Mechanism.has_rows`), the default for them; ``"nodes"``: every node, the
+        default for the others. Both give the same result.
+
+    Returns
+    -------
+    MechanismWorkspace
+        The reason codes and the maps (ny, nx).
+
+    Raises
+    ------
+    ValueError
+        For ``path = "rows"`` on a mechanism without the row structure, an unknown ``norm`` or
+        ``path``, or a grid too large to map.
+
+    Examples
+    --------
+    >>> m = Mechanism.from_design(Design.paper())
+    >>> w = workspace(m, mechanism_grid(m, step=5.0))
+    >>> w.poses, w.maps["q_A"].shape
+    (50, (55, 110))
+    """
     g = grid if grid is not None else mechanism_grid(m)
     p = _path(m, path)
     reason, maps = _core.mechanism_workspace_map(m.core, g, norm, p)
@@ -1186,15 +1295,37 @@ def workspace(
 
 @dataclass(frozen=True)
 class MechanismGlobalIndices(_GlobalMeans):
-    """Global indices over the workspace nodes (eqs. 35–37) and the workspace figures; the
-    fields of :class:`planar2t.GlobalIndices` they share mean the same.
+    """:func:`global_indices`: the global indices (eqs. 35–37) and the workspace figures.
+
+    The fields it shares with :class:`planar2t.GlobalIndices` mean the same. With no workspace
+    node (``poses == 0``) the means and ``min_margin`` are NaN and the ranges None.
 
     Attributes
     ----------
+    poses : int
+        The workspace nodes (SODP).
+    area_mm2 : float
+        poses × step² (mm²).
+    GEC_Tx, GEC_Ty, GEP_Tx, GEP_Ty, GER_TxTy, GER_TyTx : float
+        The global error coefficients, proportions and ratios (eqs. 35–37), means over the
+        conditioned nodes.
+    mean_LCI, mean_LECI : float
+        LCI and LECI averaged over the conditioned nodes.
+    LCI_range : (float, float) or None
+        The smallest and largest LCI of the conditioned nodes.
+    x_range, y_range : (float, float) or None
+        The X and Y bounds of the workspace nodes (mm).
     conditioned : int
-        The workspace nodes the means are taken over: margin ≥ ``min_margin``.
+        The workspace nodes the means are taken over: those whose singularity margin is at
+        least the bound ``min_margin`` given to :func:`global_indices`.
     min_margin : float
-        That bound.
+        The smallest singularity margin over the workspace nodes (not that bound).
+
+    Examples
+    --------
+    >>> gi = global_indices(Mechanism.from_design(Design.paper()), Grid.paper())
+    >>> round(gi.GEC_Tx, 4), round(gi.GEC_Ty, 4), gi.conditioned == gi.poses  # Sec. IV-D
+    (1.8565, 1.1585, True)
     """
 
     poses: int
@@ -1215,12 +1346,33 @@ class MechanismGlobalIndices(_GlobalMeans):
 
     @property
     def conditioned_fraction(self) -> float:
-        """conditioned / poses: with ``min_margin`` = :data:`SINGULARITY_MARGIN`, the
-        singularity-free fraction of the workspace (NaN without a workspace)."""
+        """conditioned / poses (NaN without a workspace).
+
+        With the bound ``min_margin`` = :data:`SINGULARITY_MARGIN`, the singularity-free
+        fraction of the workspace.
+
+        Examples
+        --------
+        >>> m = Mechanism.from_design(Design.paper())
+        >>> global_indices(m, Grid.paper(), min_margin=SINGULARITY_MARGIN).conditioned_fraction
+        1.0
+        """
         return self.conditioned / self.poses if self.poses else float("nan")
 
     def to_dict(self) -> Columns[Any]:
-        """The fields by key, and ``conditioned_fraction``."""
+        """The fields by key, and ``conditioned_fraction``.
+
+        Returns
+        -------
+        Columns
+            A dict of the fields (ranges as lists) and ``conditioned_fraction``.
+
+        Examples
+        --------
+        >>> d = global_indices(Mechanism.from_design(Design.paper()), Grid.paper()).to_dict()
+        >>> d["poses"], d["x_range"], d["conditioned_fraction"]
+        (1059, [54.5, 140.5], 1.0)
+        """
         d = super().to_dict()
         d["conditioned_fraction"] = self.conditioned_fraction
         return d
@@ -1234,10 +1386,42 @@ def global_indices(
     path: SearchPath | None = None,
     min_margin: float = 0.0,
 ) -> MechanismGlobalIndices:
-    """GEC, GEP, GER, mean LCI and LECI over the workspace nodes of a grid, as a streaming
-    reduction in Rust (rows in parallel). The means are taken over the nodes whose singularity
-    margin is at least ``min_margin`` (0: all, the paper's eqs. 35–37; a workspace crossing a
-    singularity then has unbounded means)."""
+    """GEC, GEP, GER, mean LCI and LECI over the workspace nodes of a grid (eqs. 35–37).
+
+    A streaming reduction in Rust (rows in parallel, no per-node arrays). On the 2-PPa it
+    equals :func:`planar2t.global_indices` to rounding.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism.
+    grid : Grid, optional
+        Default :func:`mechanism_grid` of ``m`` (1 mm).
+    norm : {"spectral", "frobenius"}, default "spectral"
+        The norm of LECI.
+    path : {"rows", "nodes"}, optional
+        As for :func:`workspace`.
+    min_margin : float, default 0.0
+        The means are taken over the workspace nodes whose singularity margin is at least this,
+        in [0, 1]: 0 takes every node, the paper's eqs. 35–37 (a workspace crossing a
+        singularity then has unbounded means).
+
+    Returns
+    -------
+    MechanismGlobalIndices
+        The means, the ranges and the workspace figures.
+
+    Raises
+    ------
+    ValueError
+        For ``min_margin`` outside [0, 1], or ``path``, ``norm`` as for :func:`workspace`.
+
+    Examples
+    --------
+    >>> gi = global_indices(Mechanism.from_design(Design.paper()), Grid.paper(), min_margin=0.5)
+    >>> gi.poses, gi.conditioned  # 1059 nodes, of which 448 have a margin ≥ 0.5
+    (1059, 448)
+    """
     g = grid if grid is not None else mechanism_grid(m)
     p = _path(m, path)
     r = _core.mechanism_global_indices(m.core, g, norm, p, float(min_margin))
@@ -1247,21 +1431,74 @@ def global_indices(
 
 @dataclass(frozen=True)
 class ErrorModelCheck(Result):
-    """The error model against Monte-Carlo: the platform displacements of ``samples``
-    mechanisms perturbed by normal errors of ``sigma`` mm in every uniform source, against
-    J_E·δ; ``covariance`` of the displacements against ``predicted`` = σ² J_E J_Eᵀ."""
+    """:func:`error_model_check`: the error model of eqs. 26–29 against Monte-Carlo.
+
+    ``samples`` mechanisms are perturbed by normal errors δ of ``sigma`` mm in every uniform
+    source; their platform displacements, by FK, are compared with J_E·δ.
+
+    Attributes
+    ----------
+    samples : int
+        The number of perturbed mechanisms.
+    covariance : ndarray, shape (2, 2)
+        The sample covariance of the displacements (Tx, Ty) (mm²).
+    predicted : ndarray, shape (2, 2)
+        σ² J_E J_Eᵀ (mm²), J_E over the uniform sources.
+    max_linearisation_error : float
+        max |exact − J_E δ| over the samples (mm): second order in sigma.
+
+    Examples
+    --------
+    >>> c = error_model_check(Mechanism.from_design(Design.paper()), 110.0, 90.0, samples=200)
+    >>> c.covariance.shape, c.max_linearisation_error < 1e-3
+    ((2, 2), True)
+    """
 
     samples: int
     covariance: FloatArray
     predicted: FloatArray
-    #: max |exact − J_E δ| over the samples (mm): second order in sigma.
     max_linearisation_error: float
 
 
 def error_model_check(
     m: Mechanism, x_P: float, y_P: float, *, sigma: float = 0.01, samples: int = 2000, seed: int = 0
 ) -> ErrorModelCheck:
-    """Monte-Carlo check of the error Jacobian at a pose (uniform sources)."""
+    """Monte-Carlo check of the error Jacobian at a pose, over the uniform sources.
+
+    Parameters
+    ----------
+    m : Mechanism
+        The mechanism; its own ``error_sources`` are not used.
+    x_P, y_P : float
+        The platform point (mm).
+    sigma : float, default 0.01
+        The standard deviation of every source's error (mm).
+    samples : int, default 2000
+        The number of perturbed mechanisms, at least 2.
+    seed : int, default 0
+        The seed of :func:`numpy.random.default_rng`.
+
+    Returns
+    -------
+    ErrorModelCheck
+        The displacements' covariance against σ² J_E J_Eᵀ, and the linearisation error.
+
+    Raises
+    ------
+    ValueError
+        When ``sigma`` is not a positive number or ``samples`` not an integer ≥ 2, when some
+        perturbed mechanisms do not assemble (``sigma`` too large), or at a type-II
+        singularity.
+    UnreachableError
+        When a limb has no root at the point.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> c = error_model_check(Mechanism.from_design(Design.paper()), 110.0, 90.0)
+    >>> bool(np.allclose(np.diag(c.covariance), np.diag(c.predicted), rtol=0.15))
+    True
+    """
     if not (sigma > 0 and math.isfinite(sigma)):
         raise ValueError(f"sigma = {sigma!r}: must be a positive number (mm)")
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2:
