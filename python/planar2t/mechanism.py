@@ -1031,8 +1031,9 @@ def jacobians(m: Mechanism, x_P: float, y_P: float) -> MechanismJacobians:
 
 
 def error_jacobian(m: Mechanism, x_P: float, y_P: float) -> FloatArray:
-    """The error Jacobian J_E at a platform point: exact, by implicit differentiation of the
-    closure (eqs. 26–29).
+    """The error Jacobian J_E at a platform point (eqs. 26–29).
+
+    Exact, by implicit differentiation of the limbs' closure.
 
     Parameters
     ----------
