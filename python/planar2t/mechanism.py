@@ -695,7 +695,7 @@ class MechanismIK(Result):
         The actuated joint of A, then of B (mm or rad).
     reason : int
         0 inside the workspace, else the bits of :data:`REASON_BITS` the pose violates (joint
-        limits, base collision, interference).
+        limits, base collision, order, interference; Sec. IV-B).
 
     Examples
     --------
