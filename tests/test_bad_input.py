@@ -142,3 +142,12 @@ def test_any_design_lengths_give_a_design_or_a_named_error(v: tuple) -> None:
         assert str(e).split(" ")[0] in names + ["x_A5_range", "x_B5_range"], str(e)
         return
     assert all(math.isfinite(getattr(d, n)) for n in names)
+
+
+@pytest.mark.parametrize("code", [-1, 2**32, 1.5, True, "3", None])
+def test_a_reason_code_out_of_range_is_a_named_error(code: object) -> None:
+    from planar2t import mechanism as pm
+    for f in (p2t.reason_names, pm.reason_names, pm.reason_text):
+        with pytest.raises(ValueError, match="code = "):
+            f(code)  # type: ignore[arg-type]
+    assert p2t.reason_names(np.uint32(3)) == ["reach_A", "reach_B"]

@@ -110,7 +110,7 @@ def test_dominance_on_the_five_indices() -> None:
         gi = MechanismGlobalIndices(
             poses=poses, area_mm2=float(poses), GEC_Tx=gec, GEC_Ty=gec, GEP_Tx=0.5, GEP_Ty=0.5,
             GER_TxTy=1.0, GER_TyTx=1.0, mean_LCI=lci, mean_LECI=lci, LCI_range=(lci, lci),
-            x_range=(0.0, 1.0), y_range=(0.0, 1.0), conditioned=cond, min_margin=0.5,
+            x_range=(0.0, 1.0), y_range=(0.0, 1.0), conditioned=cond, smallest_margin=0.5,
         )
         return FamilyRow(name, "fig3", None, gi, 100.0)
 

@@ -43,7 +43,7 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("sing.-free", "conditioned_fraction", ".3f"),
     ("mean LCI", "mean_LCI", ".3f"),
     *((quantity_label(k), k, ".3f") for k in ("GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_TxTy")),
-    ("min margin", "min_margin", ".3f"),
+    (quantity_label("smallest_margin"), "smallest_margin", ".3f"),
 )
 
 

@@ -35,6 +35,7 @@ from . import _core
 from ._arrays import as_pairs
 from ._core import Design, Grid
 from .errors import UnreachableError
+from .kinematics import reason_code
 from .names import Columns, deprecated
 from .results import Result
 from .workspace import _GlobalMeans
@@ -1078,11 +1079,17 @@ def reason_names(code: int) -> list[str]:
     list of str
         The keys of :data:`REASON_BITS` whose bit is set, in the order of their bits.
 
+    Raises
+    ------
+    ValueError
+        When ``code`` is not an integer in [0, 2³²).
+
     Examples
     --------
     >>> reason_names(0), reason_names(REASON_BITS["reach_A"] | REASON_BITS["base_collision"])
     ([], ['reach_A', 'base_collision'])
     """
+    code = reason_code(code)
     return [n for n, b in REASON_BITS.items() if code & b]
 
 
@@ -1101,15 +1108,15 @@ def reason_text(code: int) -> str:
 
     Raises
     ------
-    OverflowError
-        When ``code`` is not in [0, 2³²).
+    ValueError
+        When ``code`` is not an integer in [0, 2³²).
 
     Examples
     --------
     >>> reason_text(REASON_BITS["actuator_A"])
     "limb A's actuated joint outside its range"
     """
-    return str(_core.mechanism_reason_text(int(code)))
+    return str(_core.mechanism_reason_text(reason_code(code)))
 
 
 def mechanism_grid(m: Mechanism, step: float = 1.0) -> Grid:
@@ -1299,7 +1306,7 @@ class MechanismGlobalIndices(_GlobalMeans):
     """:func:`global_indices`: the global indices (eqs. 35–37) and the workspace figures.
 
     The fields it shares with :class:`planar2t.GlobalIndices` mean the same. With no workspace
-    node (``poses == 0``) the means and ``min_margin`` are NaN and the ranges None.
+    node (``poses == 0``) the means and ``smallest_margin`` are NaN and the ranges None.
 
     Attributes
     ----------
@@ -1319,8 +1326,9 @@ class MechanismGlobalIndices(_GlobalMeans):
     conditioned : int
         The workspace nodes the means are taken over: those whose singularity margin is at
         least the bound ``min_margin`` given to :func:`global_indices`.
-    min_margin : float
-        The smallest singularity margin over the workspace nodes (not that bound).
+    smallest_margin : float
+        The smallest singularity margin over the workspace nodes (not that bound; 0.1 called it
+        ``min_margin``, still readable with a DeprecationWarning).
 
     Examples
     --------
@@ -1343,7 +1351,14 @@ class MechanismGlobalIndices(_GlobalMeans):
     x_range: tuple[float, float] | None
     y_range: tuple[float, float] | None
     conditioned: int
-    min_margin: float
+    smallest_margin: float
+
+    @property
+    def min_margin(self) -> float:
+        """Deprecated: :attr:`smallest_margin` (``min_margin`` is the bound given to
+        :func:`global_indices`)."""
+        deprecated("min_margin", "smallest_margin")
+        return self.smallest_margin
 
     @property
     def conditioned_fraction(self) -> float:
@@ -1427,7 +1442,7 @@ def global_indices(
     p = _path(m, path)
     r = _core.mechanism_global_indices(m.core, g, norm, p, float(min_margin))
     return MechanismGlobalIndices(**_GlobalMeans._flat(r), conditioned=r["conditioned"],
-                                  min_margin=r["min_margin"])
+                                  smallest_margin=r["min_margin"])
 
 
 @dataclass(frozen=True)
