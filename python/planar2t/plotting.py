@@ -64,9 +64,40 @@ def _is_paper(d: Design) -> bool:
 def heights(
     design: Design | None = None, *, step: float = 1.0, y_max: float = PAPER_Y_MAX
 ) -> np.ndarray:
-    """The platform heights of the profile figures: y_P on multiples of ``step`` inside the
-    design's exact workspace, capped at ``y_max`` (for the prototype, 67, 68, …, 95 mm as in
-    Fig. 12(a)). Raises ValueError when the design has no workspace."""
+    """The platform heights y_P (mm) of the profile figures (Figs. 12(a), 13).
+
+    The multiples of ``step`` inside the y_P range of the design's exact workspace
+    (:func:`planar2t.exact_workspace`), capped at ``y_max``: for the prototype 67, 68, …, 95 mm
+    as in Fig. 12(a). A workspace too thin for three multiples is sampled at 29 evenly spaced
+    heights from its bottom to its top instead.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype (:meth:`planar2t.Design.paper`).
+    step : float
+        The spacing of the heights, mm.
+    y_max : float
+        The cap on y_P, mm (default 95, the paper's cap, ERRATA 8).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The heights y_P, mm, increasing.
+
+    Raises
+    ------
+    ValueError
+        When the design has no workspace below ``y_max``.
+
+    Examples
+    --------
+    >>> y = heights()
+    >>> float(y[0]), float(y[-1]), y.size
+    (67.0, 95.0, 29)
+    >>> heights(step=5.0).tolist()
+    [70.0, 75.0, 80.0, 85.0, 90.0, 95.0]
+    """
     d = _design(design)
     w = exact_workspace(d, y_max=y_max)
     if w is None:
@@ -83,9 +114,30 @@ def heights(
 
 
 def main_reason(reason: npt.NDArray[np.uint32]) -> npt.NDArray[np.int64]:
-    """Per node the index (in :data:`REASON_BITS` order) of its lowest failed constraint bit,
-    the "main" reason; −1 on workspace nodes. Bit order puts reach before strokes, angles, base
-    bars, order and interference, so a node is filed under the most basic constraint it fails."""
+    """The "main" failing constraint of each node: the index of its lowest set reason bit.
+
+    Bit order (that of :data:`planar2t.REASON_BITS`) puts reach before strokes, angles, base
+    bars, order and interference, so a node is filed under the most basic constraint it fails;
+    Fig. 11 (:func:`fig_workspace`) colours the nodes by it.
+
+    Parameters
+    ----------
+    reason : ndarray of uint32, any shape
+        Reason codes (bit masks of the failed constraints, 0 in the workspace), as
+        :func:`planar2t.workspace` returns them.
+
+    Returns
+    -------
+    ndarray of int64, the shape of ``reason``
+        Per node the index into :data:`planar2t.REASON_BITS` of its lowest failed bit; −1 on
+        workspace nodes (reason 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> main_reason(np.array([0, 1, 6, 512], dtype=np.uint32)).tolist()  # 6 = reach_B | stroke_A
+    [-1, 0, 1, 9]
+    """
     out = np.full(reason.shape, -1, dtype=np.int64)
     for k, bit in reversed(list(enumerate(REASON_BITS.values()))):
         out[(reason & bit) != 0] = k
@@ -93,9 +145,40 @@ def main_reason(reason: npt.NDArray[np.uint32]) -> npt.NDArray[np.int64]:
 
 
 def workspace_data(design: Design | None = None, *, step: float = 0.5) -> Data:
-    """Fig. 11: every node of :func:`planar2t.design_grid` (x_P ∈ [0, L1], 0 ≤ y_P ≤ min(L2, L4),
-    ``step`` mm): x_P, y_P (mm), ``reason`` (bit mask, 0 in the workspace) and ``main_reason``
-    (index into :data:`REASON_BITS`, −1 in the workspace)."""
+    """The data of Fig. 11: the reason code of every node of the design's grid.
+
+    The grid is :func:`planar2t.design_grid` (x_P ∈ [0, L1] on half-integer multiples of the
+    step, 0 ≤ y_P ≤ min(L2, L4)), searched by :func:`planar2t.workspace`.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    step : float
+        The grid step, mm.
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (M,)
+        One entry per node (M nodes, x_P fastest): ``x_P``, ``y_P`` (mm), ``reason`` (uint32 bit
+        mask of the failed constraints, 0 in the workspace) and ``main_reason`` (int64, index
+        into :data:`planar2t.REASON_BITS`, −1 in the workspace; :func:`main_reason`).
+
+    Raises
+    ------
+    ValueError
+        When ``step`` is not a positive number of mm.
+    TypeError
+        When ``design`` is not a :class:`planar2t.Design` or None.
+
+    Examples
+    --------
+    >>> data = workspace_data(step=5.0)
+    >>> list(data), data["x_P"].shape
+    (['x_P', 'y_P', 'reason', 'main_reason'], (819,))
+    >>> int((data["reason"] == 0).sum())  # workspace nodes on the 5 mm grid
+    51
+    """
     d = _design(design)
     w = workspace(d, design_grid(d, step=step), indices=False)
     X, Y = np.meshgrid(w.x, w.y)
@@ -147,10 +230,42 @@ def fig_workspace(
     design: Design | None = None, *, step: float = 0.5, data: Data | None = None,
     pad: float = 15.0,
 ) -> Figure:
-    """Fig. 11: the reachable workspace in the XOY plane; infeasible nodes coloured by their
-    main failing constraint (:func:`main_reason`), with a legend (node counts) and the area.
-    The view is the workspace grown by ``pad`` mm; the paper's cap y_P = 95 mm (ERRATA 8) and,
-    when the workspace found is mirror-symmetric, its axis are marked."""
+    """Fig. 11: the reachable workspace in the XOY plane, by grid search.
+
+    Infeasible nodes are coloured by their main failing constraint (:func:`main_reason`), with
+    a legend (node counts) and the workspace's area (nodes × step², mm²). The view is the
+    workspace grown by ``pad`` mm; the paper's cap y_P = 95 mm (ERRATA 8) and, when the
+    workspace found is mirror-symmetric, its axis (x_P = 97.5 mm on the prototype) are marked.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    step : float
+        The grid step, mm. With ``data`` it must be that data's step: it sizes the cells and
+        the area.
+    data : dict of str to ndarray, optional
+        The columns of :func:`workspace_data` to draw; None computes them for ``design`` and
+        ``step``.
+    pad : float
+        The margin shown around the workspace, mm.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes (x_P, y_P in mm), the legend below it; on its own Agg canvas (no pyplot).
+
+    Raises
+    ------
+    ValueError
+        When ``step`` is not a positive number of mm (and ``data`` is None).
+
+    Examples
+    --------
+    >>> fig = fig_workspace(step=5.0)
+    >>> len(fig.axes), fig.axes[0].get_title().startswith("Reachable workspace (Fig. 11)")
+    (1, True)
+    """
     d = _design(design)
     data = data if data is not None else workspace_data(d, step=step)
     x, y, main = _as_map(data, "main_reason")
@@ -219,8 +334,33 @@ def fig_workspace(
 
 
 def lci_vs_y_data(design: Design | None = None, *, y: Sequence[float] | None = None) -> Data:
-    """Fig. 12(a): LCI (eq. 24) against y_P at the design's L2, L4; default heights
-    :func:`heights` (67…95 mm for the prototype)."""
+    """The data of Fig. 12(a): LCI (eq. 24) against y_P at the design's L2 and L4.
+
+    LCI does not depend on x_P (eqs. 23–25), so it comes from :func:`planar2t.lci_closed_form`.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    y : sequence of float, optional
+        The heights y_P, mm; None for :func:`heights` (67…95 mm for the prototype).
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (n,)
+        ``y_P`` (mm) and ``LCI`` (dimensionless).
+
+    Raises
+    ------
+    ValueError
+        When a height is outside 0 < |y_P| < min(L2, L4), or (``y`` None) the design has no
+        workspace.
+
+    Examples
+    --------
+    >>> lci_vs_y_data(y=[71.0, 95.0])["LCI"].round(4).tolist()  # the paper's min and max
+    [2.0001, 3.3711]
+    """
     d = _design(design)
     ys = np.asarray(y, dtype=float) if y is not None else heights(d)
     return {"y_P": ys, "LCI": np.array([lci_closed_form(d.L2, d.L4, v) for v in ys])}
@@ -234,8 +374,35 @@ def _sweep(d: Design, L2: float) -> Design:
 def lci_vs_l2_data(
     design: Design | None = None, *, y_P: float = PAPER_Y_MAX, L2: Sequence[float] | None = None
 ) -> Data:
-    """Fig. 12(b): LCI against L2 (100…120 mm by default) at height ``y_P`` (95 mm). For a
-    symmetric design L4 follows L2 (eq. 25, the paper's case), otherwise L4 stays."""
+    """The data of Fig. 12(b): LCI against L2 at a fixed height.
+
+    For a symmetric design (L2 = L4) L4 follows L2 (eq. 25, the paper's case); otherwise L4
+    stays at the design's value (eq. 24).
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    y_P : float
+        The height, mm (default 95, as in the paper).
+    L2 : sequence of float, optional
+        The rod lengths L2, mm; None for :data:`PAPER_L2` (100, 101, …, 120 mm).
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (n,)
+        ``L2``, ``L4`` (mm) and ``LCI`` (dimensionless).
+
+    Raises
+    ------
+    ValueError
+        When ``y_P`` is outside 0 < |y_P| < min(L2, L4) for a length of the sweep.
+
+    Examples
+    --------
+    >>> lci_vs_l2_data(L2=[100.0, 120.0])["LCI"].round(4).tolist()  # the paper's range
+    [3.3711, 2.0675]
+    """
     d = _design(design)
     ls = np.asarray(L2, dtype=float) if L2 is not None else PAPER_L2
     dd = [_sweep(d, v) for v in ls]
@@ -252,9 +419,37 @@ def lci_surface_data(
     y: Sequence[float] | None = None,
     L2: Sequence[float] | None = None,
 ) -> Data:
-    """Fig. 12(c): LCI over (y_P, L2), long format (columns y_P, L2, L4, LCI; y_P fastest).
-    Defaults: the heights of :func:`heights`, L2 from 100 to 120 mm (L4 as in
-    :func:`lci_vs_l2_data`)."""
+    """The data of Fig. 12(c): LCI over (y_P, L2), in long format.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    y : sequence of float, optional
+        The heights y_P, mm; None for :func:`heights`.
+    L2 : sequence of float, optional
+        The rod lengths L2, mm; None for :data:`PAPER_L2` (100…120 mm). L4 follows L2 for a
+        symmetric design, as in :func:`lci_vs_l2_data`.
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (n_L2 · n_y,)
+        ``y_P``, ``L2``, ``L4`` (mm) and ``LCI`` (dimensionless), y_P varying fastest.
+
+    Raises
+    ------
+    ValueError
+        When a height is outside 0 < |y_P| < min(L2, L4) for a length of the sweep, or (``y``
+        None) the design has no workspace.
+
+    Examples
+    --------
+    >>> data = lci_surface_data(y=[71.0, 95.0], L2=[100.0, 120.0])
+    >>> data["y_P"].tolist(), data["L2"].tolist()
+    ([71.0, 95.0, 71.0, 95.0], [100.0, 100.0, 120.0, 120.0])
+    >>> data["LCI"].round(4).tolist()
+    [2.0001, 3.3711, 2.0965, 2.0675]
+    """
     d = _design(design)
     ys = np.asarray(y, dtype=float) if y is not None else heights(d)
     ls = np.asarray(L2, dtype=float) if L2 is not None else PAPER_L2
@@ -288,8 +483,35 @@ def _mark_extremes(ax: Any, x: np.ndarray, v: np.ndarray, xunit: str) -> None:
 
 
 def fig_lci_vs_y(design: Design | None = None, *, data: Data | None = None) -> Figure:
-    """Fig. 12(a): LCI against y_P, extremes marked; the paper's 2.0001 / 3.3711 on the
-    prototype."""
+    """Fig. 12(a): LCI against y_P, its minimum and maximum marked.
+
+    On the prototype the paper's values are drawn too: min 2.0001, max 3.3711, rising after
+    y_P = 71 mm (Sec. IV-C).
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    data : dict of str to ndarray, optional
+        The columns ``y_P`` (mm) and ``LCI`` of :func:`lci_vs_y_data` for this design; None
+        computes them.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes (y_P in mm, LCI), the legend below it; on its own Agg canvas (no pyplot).
+
+    Raises
+    ------
+    ValueError
+        When ``data`` is None and the design has no workspace.
+
+    Examples
+    --------
+    >>> fig = fig_lci_vs_y()
+    >>> len(fig.axes), fig.axes[0].get_title()
+    (1, 'LCI against y_P (Fig. 12(a))')
+    """
     d = _design(design)
     data = data if data is not None else lci_vs_y_data(d)
     fig = new_figure((6.4, 4.6))
@@ -319,8 +541,36 @@ def fig_lci_vs_y(design: Design | None = None, *, data: Data | None = None) -> F
 def fig_lci_vs_l2(
     design: Design | None = None, *, y_P: float = PAPER_Y_MAX, data: Data | None = None
 ) -> Figure:
-    """Fig. 12(b): LCI against L2 at fixed y_P; the paper's range 2.0675 – 3.3711 on the
-    prototype."""
+    """Fig. 12(b): LCI against L2 at a fixed height, its minimum and maximum marked.
+
+    On the prototype at y_P = 95 mm the paper's range 2.0675 – 3.3711 (Sec. IV-C) is drawn too.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    y_P : float
+        The height, mm (default 95, as in the paper); with ``data`` it must be that data's.
+    data : dict of str to ndarray, optional
+        The columns ``L2`` (mm) and ``LCI`` of :func:`lci_vs_l2_data`; None computes them.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes (L2 in mm, LCI), the legend below it; on its own Agg canvas (no pyplot).
+
+    Raises
+    ------
+    ValueError
+        When ``data`` is None and ``y_P`` is outside 0 < |y_P| < min(L2, L4) for a length of
+        the sweep.
+
+    Examples
+    --------
+    >>> fig = fig_lci_vs_l2()
+    >>> len(fig.axes), fig.axes[0].get_title()
+    (1, 'LCI against L2 (Fig. 12(b))')
+    """
     d = _design(design)
     data = data if data is not None else lci_vs_l2_data(d, y_P=y_P)
     fig = new_figure((6.4, 4.6))
@@ -341,7 +591,35 @@ def fig_lci_vs_l2(
 
 
 def fig_lci_surface(design: Design | None = None, *, data: Data | None = None) -> Figure:
-    """Fig. 12(c): LCI over (y_P, L2) as a heat map with contours; the paper's [2, 3.3711]."""
+    """Fig. 12(c): LCI over (y_P, L2) as a heat map with contours, not the paper's 3-D surface.
+
+    The colour levels are the deciles of the map; its minimum and maximum are red dots, and on
+    the prototype the title gives the paper's range [2, 3.3711] beside planar2t's.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    data : dict of str to ndarray, optional
+        The long-format columns ``y_P``, ``L2`` (mm) and ``LCI`` of :func:`lci_surface_data`
+        (every y_P for every L2, y_P fastest); None computes them.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the map (y_P, L2 in mm) and its colour bar; on its own Agg canvas.
+
+    Raises
+    ------
+    ValueError
+        When ``data`` is None and the design has no workspace.
+
+    Examples
+    --------
+    >>> fig = fig_lci_surface()
+    >>> len(fig.axes), fig.axes[0].get_title().startswith("LCI over y_P and L2 (Fig. 12(c))")
+    (2, True)
+    """
     d = _design(design)
     data = data if data is not None else lci_surface_data(d)
     ys, ls = np.unique(data["y_P"]), np.unique(data["L2"])
@@ -374,8 +652,36 @@ def fig_lci_surface(design: Design | None = None, *, data: Data | None = None) -
 
 
 def error_profile_data(design: Design | None = None, *, y: Sequence[float] | None = None) -> Data:
-    """Fig. 13: LECI, LEC, LEP and LER of both DOFs against y_P (default :func:`heights`),
-    evaluated at x_P = L1/2 (they do not depend on x_P)."""
+    """The data of Fig. 13: LECI, LEC, LEP and LER of both DOFs against y_P (eqs. 31–34).
+
+    The indices do not depend on x_P (the 2-PPa translates rigidly with it), so they are
+    evaluated at x_P = L1/2 by :func:`planar2t.error_indices`.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    y : sequence of float, optional
+        The heights y_P, mm; None for :func:`heights`.
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (n,)
+        ``y_P`` (mm), then ``LECI``, ``LEC_Tx``, ``LEC_Ty``, ``LEP_Tx``, ``LEP_Ty``,
+        ``LER_TxTy`` and ``LER_TyTx`` (dimensionless).
+
+    Raises
+    ------
+    ValueError
+        :class:`planar2t.UnreachableError` when a limb cannot reach a height; ValueError when
+        (``y`` None) the design has no workspace.
+
+    Examples
+    --------
+    >>> data = error_profile_data(y=[77.0])
+    >>> round(float(data["LEC_Tx"][0]), 4), round(float(data["LEC_Ty"][0]), 4)
+    (1.4927, 1.4888)
+    """
     d = _design(design)
     ys = np.asarray(y, dtype=float) if y is not None else heights(d)
     e = [error_indices(d, d.L1 / 2, v) for v in ys]
@@ -392,7 +698,31 @@ def error_profile_data(design: Design | None = None, *, y: Sequence[float] | Non
 
 
 def leci_data(design: Design | None = None, *, y: Sequence[float] | None = None) -> Data:
-    """Fig. 13(a): LECI against y_P (columns y_P, LECI)."""
+    """The data of Fig. 13(a): LECI (eq. 31) against y_P.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    y : sequence of float, optional
+        The heights y_P, mm; None for :func:`heights`.
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (n,)
+        ``y_P`` (mm) and ``LECI`` (dimensionless).
+
+    Raises
+    ------
+    ValueError
+        As :func:`error_profile_data`.
+
+    Examples
+    --------
+    >>> data = leci_data()
+    >>> float(data["y_P"][data["LECI"].argmin()])  # the paper's best height (Sec. IV-D)
+    77.0
+    """
     p = error_profile_data(design, y=y)
     return {"y_P": p["y_P"], "LECI": p["LECI"]}
 
@@ -400,8 +730,39 @@ def leci_data(design: Design | None = None, *, y: Sequence[float] | None = None)
 def fig_leci(
     design: Design | None = None, *, data: Data | None = None, step: float = 1.0
 ) -> Figure:
-    """Fig. 13(a): LECI over the workspace (left, a ``step`` mm grid capped at y_P = 95 mm) and
-    against y_P (right) with its best height; the paper's y_P = 77 mm on the prototype."""
+    """Fig. 13(a): LECI over the workspace (left) and against y_P (right), the best height marked.
+
+    The map is :func:`planar2t.workspace` on :func:`planar2t.design_grid` with ``step``, capped
+    at y_P = 95 mm (ERRATA 8); the best height (least LECI) of ``data`` is a red line on it. On
+    the prototype the paper's best y_P = 77 mm (Sec. IV-D) is marked too.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    data : dict of str to ndarray, optional
+        The columns ``y_P`` (mm) and ``LECI`` of :func:`leci_data`; None computes them.
+    step : float
+        The grid step of the map, mm.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three axes: the map (x_P, y_P in mm), the profile (y_P in mm, LECI) and the map's
+        colour bar (absent when the workspace is empty); on its own Agg canvas.
+
+    Raises
+    ------
+    ValueError
+        When ``step`` is not a positive number of mm, or as :func:`leci_data` when ``data`` is
+        None.
+
+    Examples
+    --------
+    >>> fig = fig_leci(step=5.0)
+    >>> len(fig.axes), fig.axes[1].get_title()
+    (3, 'LECI against y_P')
+    """
     d = _design(design)
     data = data if data is not None else leci_data(d)
     w = workspace(d, design_grid(d, step=step, y_max=PAPER_Y_MAX), indices=True)
@@ -446,9 +807,40 @@ def fig_leci(
 def fig_error_indices(
     design: Design | None = None, *, dof: str = "Tx", data: Data | None = None
 ) -> Figure:
-    """Fig. 13(b) (``dof="Tx"``) and 13(c) (``dof="Ty"``): LEC, LEP and LER of one DOF against
-    y_P, with the global means GEC, GEP, GER (eqs. 35–37) of planar2t and, on the prototype,
-    the paper's."""
+    """Fig. 13(b) or 13(c): LEC, LEP and LER of one DOF against y_P, with their global means.
+
+    The global means GEC, GEP, GER (eqs. 35–37) are planar2t's
+    (:func:`planar2t.global_indices` on a 1 mm :func:`planar2t.design_grid` capped at
+    y_P = 95 mm), dashed; on the prototype the paper's printed values (1.8565 / 0.8336 / 1.7093
+    for Tx, 1.1585 / 0.5305 / 0.6606 for Ty) are diamonds at the right edge.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    dof : {"Tx", "Ty"}
+        The DOF: "Tx" draws Fig. 13(b) (LER Tx/Ty), "Ty" Fig. 13(c) (LER Ty/Tx).
+    data : dict of str to ndarray, optional
+        The columns of :func:`error_profile_data` (``y_P`` in mm and the indices); None
+        computes them.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes (y_P in mm, the indices), the legend below it; on its own Agg canvas.
+
+    Raises
+    ------
+    ValueError
+        When ``dof`` is neither "Tx" nor "Ty", or as :func:`error_profile_data` when ``data``
+        is None.
+
+    Examples
+    --------
+    >>> fig = fig_error_indices(dof="Ty")
+    >>> len(fig.axes), fig.axes[0].get_title().splitlines()[0]
+    (1, 'Error indices along Ty (Fig. 13(c))')
+    """
     if dof not in ("Tx", "Ty"):
         raise ValueError(f"dof = {dof!r}: must be 'Tx' or 'Ty'")
     d = _design(design)
@@ -490,10 +882,37 @@ def fig_error_indices(
 
 
 def margin_data(design: Design | None = None, *, step: float = 0.5) -> Data:
-    """The singularity margin (:func:`planar2t.singularity`, 0 at a singularity) on every node
-    of :func:`planar2t.design_grid` a limb can reach, with the workspace mask (long format:
-    x_P, y_P, margin, workspace). The margin depends on y_P only (the angles do), so it is
-    evaluated once per row and spread along it."""
+    """The data of the singularity-margin map: the margin and the workspace on every node.
+
+    The margin is that of :func:`planar2t.singularity` (Sec. IV-A, Fig. 9; 0 at a singularity).
+    It depends on y_P only (the angles do), so it is evaluated once per row, at x_P = L1/2, and
+    spread along it.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    step : float
+        The step of :func:`planar2t.design_grid`, mm.
+
+    Returns
+    -------
+    dict of str to ndarray, each of shape (M,)
+        One entry per node (M nodes, x_P fastest): ``x_P``, ``y_P`` (mm), ``margin``
+        (dimensionless; NaN on rows no limb reaches: y_P = 0 and above min(L2, L4)) and
+        ``workspace`` (int8, 1 on workspace nodes, else 0).
+
+    Raises
+    ------
+    ValueError
+        When ``step`` is not a positive number of mm.
+
+    Examples
+    --------
+    >>> data = margin_data(step=5.0)
+    >>> data["margin"].shape, int(data["workspace"].sum())
+    ((819,), 51)
+    """
     d = _design(design)
     w = workspace(d, design_grid(d, step=step), indices=True)
     top = min(d.L2, d.L4)
@@ -511,8 +930,36 @@ def margin_data(design: Design | None = None, *, step: float = 0.5) -> Data:
 def fig_singularity_margin(
     design: Design | None = None, *, step: float = 0.5, data: Data | None = None
 ) -> Figure:
-    """The singularity margin as a heat map over the reachable region, with the workspace
-    outline: the workspace keeps away from every singularity of Fig. 9."""
+    """The singularity margin as a heat map over the reachable region, the workspace outlined.
+
+    It shows that the workspace keeps away from every singularity of Fig. 9 (Sec. IV-A): the
+    legend gives the margin's range inside the workspace.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The design; None for the paper's prototype.
+    step : float
+        The grid step, mm (used when ``data`` is None).
+    data : dict of str to ndarray, optional
+        The columns of :func:`margin_data`; None computes them for ``design`` and ``step``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the map (x_P, y_P in mm) and its colour bar; on its own Agg canvas.
+
+    Raises
+    ------
+    ValueError
+        When ``data`` is None and ``step`` is not a positive number of mm.
+
+    Examples
+    --------
+    >>> fig = fig_singularity_margin(step=5.0)
+    >>> len(fig.axes), fig.axes[0].get_title().startswith("Singularity margin")
+    (2, True)
+    """
     d = _design(design)
     data = data if data is not None else margin_data(d, step=step)
     x, y, m = _as_map(data, "margin")
@@ -564,7 +1011,33 @@ FIGURES: dict[str, tuple[Callable[..., Figure], Callable[..., Data]]] = {
 
 
 def write_csv(data: Mapping[str, Any], path: str | Path) -> Path:
-    """Writes a figure's data (equal-length columns) as CSV with a header row."""
+    """Writes a figure's data as CSV: a header row of the column names, then one row per entry.
+
+    Parameters
+    ----------
+    data : mapping of str to array_like
+        The columns (as the ``*_data`` functions return them), each flattened; all of one
+        length.
+    path : str or path-like
+        The CSV file to write (replaced if it exists).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    ValueError
+        When the columns differ in length.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> out = write_csv(lci_vs_y_data(y=[71.0, 95.0]), pathlib.Path(tempfile.mkdtemp()) / "a.csv")
+    >>> out.read_text().splitlines()[0]
+    'y_P,LCI'
+    """
     cols = {k: np.asarray(v).ravel() for k, v in data.items()}
     n = {v.size for v in cols.values()}
     if len(n) != 1:
@@ -585,10 +1058,47 @@ def save_all(
     dpi: int = 120,
     formats: Sequence[str] = ("png",),
 ) -> list[Path]:
-    """Writes every figure of :data:`FIGURES`. ``out`` is a folder (each figure as
-    ``<name>.<format>`` for each of ``formats``) or a file-name pattern holding ``{name}``, whose
-    suffix gives the format (``"figures/{name}.svg"``). With ``csv`` each figure's data goes
-    beside it as ``<name>.csv``. Returns the paths written, figures first."""
+    """Writes every figure of :data:`FIGURES` (Figs. 11, 12 a–c, 13 a–c, the singularity margin).
+
+    Parameters
+    ----------
+    out : str or path-like
+        A folder (created if missing: each figure as ``<name>.<format>`` for each of
+        ``formats``) or a file-name pattern holding ``{name}``, whose suffix gives the one
+        format (``"figures/{name}.svg"``; ``formats`` is then ignored).
+    design : Design, optional
+        The design; None for the paper's prototype.
+    csv : bool
+        Also write each figure's data beside it as ``<name>.csv`` (:func:`write_csv`).
+    dpi : int
+        The resolution of raster formats, dots per inch.
+    formats : sequence of str
+        The formats for a folder, each one of :data:`planar2t._mpl.FIGURE_FORMATS`
+        ("png", "svg", "pdf").
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written: the figures (each in every format, in :data:`FIGURES` order), then
+        the CSVs.
+
+    Raises
+    ------
+    ValueError
+        When a format is unknown, ``formats`` is empty, or the pattern's suffix is not
+        .png, .svg or .pdf.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> paths = save_all(tempfile.mkdtemp() + "/{name}.png", dpi=20)
+    >>> len(paths), paths[0].name
+    (8, 'fig11_workspace.png')
+    >>> save_all(tempfile.mkdtemp(), formats=("gif",))
+    Traceback (most recent call last):
+    ...
+    ValueError: formats = ['gif']: each one of png, svg, pdf
+    """
     pattern = str(out)
     if "{name}" in pattern:
         fmts = [figure_format(pattern)]
