@@ -28,7 +28,36 @@ INDEX_PANELS: tuple[tuple[str, str], ...] = (
 
 
 def row_value(row: FamilyRow, key: str) -> float:
-    """One index of a row by its panel key (NaN for a mechanism without workspace)."""
+    """One index of a comparison row, by its key in :data:`INDEX_PANELS`.
+
+    Parameters
+    ----------
+    row : FamilyRow
+        A row of :func:`planar2t.family.compare` (or :func:`planar2t.family.analyse`).
+    key : str
+        ``"area_per_footprint"`` (the workspace area over the footprint rail × rod,
+        dimensionless) or an attribute of the row's global indices
+        (:class:`planar2t.mechanism.MechanismGlobalIndices`: ``"mean_LCI"``, ``"GEC_Tx"``, ...).
+
+    Returns
+    -------
+    float
+        The value; NaN for a mechanism without indices or without workspace.
+
+    Raises
+    ------
+    AttributeError
+        When ``key`` names no index (and the row has a workspace).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.family import analyse
+    >>> from planar2t.mechanism import Mechanism
+    >>> row = analyse(Mechanism.from_design(p2t.Design.paper()), "fig3", step=5.0)
+    >>> round(row_value(row, "mean_LCI"), 4), row_value(row, "conditioned_fraction")
+    (2.6636, 1.0)
+    """
     gi = row.indices
     if gi is None or gi.poses == 0:
         return math.nan
@@ -40,8 +69,44 @@ def row_value(row: FamilyRow, key: str) -> float:
 def fig_family_workspaces(
     rows: Sequence[FamilyRow], footprint: Footprint | None = None, *, step: float = 2.0
 ) -> Figure:
-    """The workspace of each analysed mechanism on the comparison's grid, coloured by LCI
-    (clipped at 10), with the rail drawn from 0 to L1."""
+    """The workspace of each analysed mechanism on the comparison's grid, coloured by LCI.
+
+    One panel per row that has a mechanism (three panels to a line), on the footprint's grid
+    (:meth:`planar2t.family.Footprint.grid`), LCI clipped to [2, 10]; the rail is drawn from 0
+    to its length, each title gives the workspace area (mm²), and one colour bar serves all.
+
+    Parameters
+    ----------
+    rows : sequence of FamilyRow
+        The comparison's rows (:func:`planar2t.family.compare`); rows without a mechanism are
+        left out.
+    footprint : Footprint, optional
+        The shared dimensions (mm, rad) whose grid is searched; None for the default
+        :class:`planar2t.family.Footprint` (the prototype's).
+    step : float
+        The grid step, mm.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per mechanism shown (x_P, y_P in mm) and the colour bar's; no axes when no row
+        has a mechanism. On its own Agg canvas (no pyplot).
+
+    Raises
+    ------
+    ValueError
+        When ``step`` is not a positive number of mm.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.family import analyse
+    >>> from planar2t.mechanism import Mechanism
+    >>> row = analyse(Mechanism.from_design(p2t.Design.paper()), "fig3", step=5.0)
+    >>> fig = fig_family_workspaces([row], step=5.0)
+    >>> len(fig.axes), fig.axes[0].get_title()
+    (2, 'PPa-PPa: 1250 mm²')
+    """
     fp = footprint or Footprint()
     shown = [r for r in rows if r.mechanism is not None]
     n = max(len(shown), 1)
@@ -75,7 +140,29 @@ def fig_family_workspaces(
 
 
 def fig_family_indices(rows: Sequence[FamilyRow]) -> Figure:
-    """The comparison's indices as bars, one panel per index of :data:`INDEX_PANELS`."""
+    """The comparison's indices as horizontal bars, one panel per index of :data:`INDEX_PANELS`.
+
+    Parameters
+    ----------
+    rows : sequence of FamilyRow
+        The comparison's rows (:func:`planar2t.family.compare`); only those with a workspace are
+        drawn, one bar each, named on the first panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Five axes, one per index (:func:`row_value`); on its own Agg canvas (no pyplot).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.family import analyse
+    >>> from planar2t.mechanism import Mechanism
+    >>> row = analyse(Mechanism.from_design(p2t.Design.paper()), "fig3", step=5.0)
+    >>> fig = fig_family_indices([row])
+    >>> [ax.get_title() for ax in fig.axes][:2]
+    ['workspace area / footprint', 'mean LCI (lower is better)']
+    """
     shown = [r for r in rows if r.indices is not None and r.indices.poses > 0]
     fig = new_figure(figsize=(3.2 * len(INDEX_PANELS), 0.35 * max(len(shown), 4) + 1.5), layout="constrained")
     names = [r.name for r in shown]
@@ -92,8 +179,37 @@ def fig_family_indices(rows: Sequence[FamilyRow]) -> Figure:
 
 
 def fig_fronts(fronts: Mapping[str, Front], prototype: Mapping[str, float] | None = None) -> Figure:
-    """The Pareto fronts of all topologies on one figure: singularity-free area against mean LCI
-    and against the worst GEC, the prototype starred."""
+    """The Pareto fronts of all topologies on one figure, the prototype starred.
+
+    Two panels: the singularity-free workspace area (mm², maximised) against the mean LCI, and
+    against the worst GEC (both minimised), the objectives of :data:`planar2t.optimise.OBJECTIVES`.
+
+    Parameters
+    ----------
+    fronts : mapping of str to Front
+        The fronts by topology name, each from :func:`planar2t.optimise.optimise`; ``Front.F``
+        has shape (n, 3), columns in :data:`planar2t.optimise.OBJECTIVES` order. An empty front
+        is left out.
+    prototype : mapping of str to float, optional
+        The prototype's objectives by name (``area_mm2`` in mm², ``mean_LCI``, ``GEC_max``), as
+        :func:`planar2t.optimise.prototype_point` gives them, drawn as a star (the dimensions of
+        Sec. IV-B); None draws no star.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes; on its own Agg canvas (no pyplot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t.optimise import Front
+    >>> F = np.array([[3000.0, 2.5, 1.5], [2500.0, 2.3, 1.4]])  # area, mean LCI, worst GEC
+    >>> front = Front("PPa-PPa", ("L2",), np.array([[100.0], [110.0]]), F, 2, (1, -1))
+    >>> fig = fig_fronts({"PPa-PPa": front}, {"area_mm2": 2800.0, "mean_LCI": 2.4, "GEC_max": 1.45})
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['mean_LCI (minimised)', 'GEC_max (minimised)']
+    """
     fig = new_figure(figsize=(11.0, 4.2), layout="constrained")
     keys = list(OBJECTIVES)
     for k, other in enumerate(keys[1:]):
