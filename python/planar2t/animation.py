@@ -11,8 +11,8 @@ when ``ffmpeg`` is on PATH, as MP4; the format follows the file name. Units: mm,
 >>> import planar2t as p2t
 >>> from planar2t.animation import animate
 >>> out = pathlib.Path(tempfile.mkdtemp()) / "circle.gif"
->>> animate(p2t.Design.paper(), p2t.paper_circle(), out, max_frames=4, dpi=40).frames
-4
+>>> animate(p2t.Design.paper(), p2t.paper_circle(), out, max_frames=2, dpi=20).frames
+2
 """
 
 from __future__ import annotations
@@ -41,8 +41,27 @@ FORMATS = (".gif", ".mp4")
 
 @dataclass(frozen=True)
 class Frames:
-    """What is animated: times ``t`` (s), the desired platform points ``desired`` (N, 2) and,
-    for a log, the measured ones ``measured`` (N, 2) (mm, model frame); ``title`` names it."""
+    """What is animated: the times, the desired platform points and, for a log, the measured ones.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+        The times of the samples, s.
+    desired : ndarray, shape (N, 2)
+        The desired platform points (x_P, y_P), mm, model frame.
+    measured : ndarray, shape (N, 2), or None
+        For a run's log the measured points (the FK of the encoders), mm, model frame; None for
+        a path.
+    title : str
+        What is animated (the path's name, or the run's path and controller).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> f = Frames.of(p2t.paper_circle())
+    >>> f.t.shape, f.desired.shape, f.measured is None, f.title
+    ((73,), (73, 2), True, 'circle')
+    """
 
     t: FloatArray
     desired: FloatArray
@@ -51,8 +70,34 @@ class Frames:
 
     @classmethod
     def of(cls, source: Any) -> Frames:
-        """From a :class:`~planar2t.Trajectory`, an :class:`~planar2t.ExperimentResult`, or a
-        CSV file: a run's log (:func:`planar2t.run_trajectory`) or a path of rows t, x, y."""
+        """The frames of a path or of a run.
+
+        Parameters
+        ----------
+        source : Trajectory, ExperimentResult, str or path-like
+            A :class:`planar2t.Trajectory` (desired points only), an
+            :class:`planar2t.experiment.ExperimentResult` (desired and measured), or a CSV
+            file: a run's log (:func:`planar2t.run_trajectory`) or a path of rows t, x, y
+            (s, mm).
+
+        Returns
+        -------
+        Frames
+            The frames; ``measured`` is None for a path.
+
+        Raises
+        ------
+        ValueError
+            When the file does not exist, or is neither a log nor a path.
+        TypeError
+            When ``source`` is of another type.
+
+        Examples
+        --------
+        >>> import planar2t as p2t
+        >>> Frames.of(p2t.paper_circle()).desired[0].tolist()  # mm
+        [110.0, 90.0]
+        """
         if isinstance(source, ExperimentResult):
             c = source.columns
             name = f"{source.metadata.get('path', 'run')}, {source.metadata.get('controller', '')}"
@@ -74,8 +119,35 @@ class Frames:
 
 def move_trajectory(start: tuple[float, float], target: tuple[float, float], *,
                     speed: float = 1.0, step_s: float = 0.05) -> Trajectory:
-    """The straight line :meth:`planar2t.Robot.move_to` follows from ``start`` to ``target``
-    (mm) at ``speed`` mm/s, sampled every ``step_s`` s (at least two points)."""
+    """The straight line :meth:`planar2t.Robot.move_to` follows, as a trajectory to animate.
+
+    Parameters
+    ----------
+    start, target : tuple of float
+        The platform points (x_P, y_P) at the start and at the end, mm, model frame.
+    speed : float
+        The platform's speed along the line, mm/s.
+    step_s : float
+        The sampling interval, s.
+
+    Returns
+    -------
+    Trajectory
+        N = max(2, ⌈distance / speed / step_s⌉ + 1) evenly spaced points from ``start`` to
+        ``target``, at t = 0, step_s, …, (N − 1)·step_s s; named ``"move_to(x, y)"`` after the
+        target.
+
+    Raises
+    ------
+    ValueError
+        When ``speed`` or ``step_s`` is not a positive finite number.
+
+    Examples
+    --------
+    >>> m = move_trajectory((110.0, 90.0), (111.0, 90.0))  # 1 mm at 1 mm/s
+    >>> m.xy.shape, float(m.t[-1]), m.name
+    ((21, 2), 1.0, 'move_to(111, 90)')
+    """
     for name, v in (("speed", speed), ("step_s", step_s)):
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"{name} = {v!r}: must be a positive number")
@@ -87,8 +159,34 @@ def move_trajectory(start: tuple[float, float], target: tuple[float, float], *,
 
 
 def writer_for(out: str | Path, fps: float) -> Any:
-    """The matplotlib movie writer for a file name: GIF by pillow, MP4 by ffmpeg. Raises
-    ValueError naming the file for another suffix or for MP4 without ffmpeg on PATH."""
+    """The matplotlib movie writer for a file name: GIF by pillow, MP4 by ffmpeg (H.264).
+
+    Parameters
+    ----------
+    out : str or path-like
+        The animation's file; its suffix (.gif or .mp4, any case) chooses the writer.
+    fps : float
+        The frame rate, frames/s (below 1 allowed).
+
+    Returns
+    -------
+    matplotlib.animation.PillowWriter or matplotlib.animation.FFMpegWriter
+        The writer, not yet started.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, for another suffix or for .mp4 without ``ffmpeg`` on PATH.
+
+    Examples
+    --------
+    >>> type(writer_for("run.gif", 10.0)).__name__
+    'PillowWriter'
+    >>> writer_for("run.avi", 10.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: out = 'run.avi': the animation format follows the file name, one of .gif, .mp4
+    """
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
     suffix = Path(out).suffix.lower()
@@ -110,7 +208,23 @@ def writer_for(out: str | Path, fps: float) -> Any:
 
 @dataclass(frozen=True)
 class Animation:
-    """A written animation: its ``path``, the number of ``frames`` and the ``fps``."""
+    """A written animation, as :func:`animate` returns it.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The file written.
+    frames : int
+        The number of frames.
+    fps : float
+        The frame rate, frames/s.
+
+    Examples
+    --------
+    >>> a = Animation(Path("circle.gif"), 3, 2.0)
+    >>> a.frames / a.fps  # the animation's duration, s
+    1.5
+    """
 
     path: Path
     frames: int
@@ -119,10 +233,52 @@ class Animation:
 
 def animate(design: Design, path_or_log: Any, out: str | Path, *, fps: float | None = None,
             max_frames: int = 150, dpi: int = 72) -> Animation:
-    """Writes the animation of ``path_or_log`` (see :meth:`Frames.of`) on ``design`` to ``out``
-    (.gif, or .mp4 with ffmpeg). At most ``max_frames`` frames, evenly chosen and always
-    including the last; ``fps`` defaults to real time (capped at 25). The file appears only
-    when complete (written beside it, then renamed)."""
+    """Writes the animation of a path or a run on a design to a GIF or MP4 file.
+
+    Each frame draws the mechanism (:func:`planar2t.pose_drawing.draw_pose`, at the measured
+    point for a log) and the zoomed path. The frames are at most ``max_frames`` samples, evenly
+    chosen and always including the first and the last. The file appears only when complete
+    (written beside it, then renamed).
+
+    Parameters
+    ----------
+    design : Design
+        The design drawn.
+    path_or_log : Trajectory, ExperimentResult, str or path-like
+        What is animated (see :meth:`Frames.of`).
+    out : str or path-like
+        The file: .gif (pillow) or .mp4 (needs ``ffmpeg`` on PATH); its folder is created.
+    fps : float, optional
+        The frame rate, frames/s; None for real time (the frames over the path's duration, at
+        most 25; 10 for a path of zero duration).
+    max_frames : int
+        The most frames drawn, at least 2.
+    dpi : int
+        The resolution, dots per inch (the figure is 12 × 4.8 inches).
+
+    Returns
+    -------
+    Animation
+        The file written, its number of frames and frame rate.
+
+    Raises
+    ------
+    ValueError
+        When ``max_frames`` is not an integer >= 2, ``fps`` is not positive, the suffix of
+        ``out`` is not .gif or .mp4 (or .mp4 without ffmpeg), or a CSV file given does not exist
+        or is neither a log nor a path.
+    TypeError
+        When ``path_or_log`` is of another type.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import planar2t as p2t
+    >>> move = move_trajectory((110.0, 90.0), (111.0, 90.0))  # 21 points over 1 s
+    >>> a = animate(p2t.Design.paper(), move, tempfile.mkdtemp() + "/move.gif", max_frames=2, dpi=20)
+    >>> a.frames, a.fps, a.path.name  # real time: the first and the last point, 1 s apart
+    (2, 1.0, 'move.gif')
+    """
     frames = Frames.of(path_or_log)
     if not (isinstance(max_frames, int) and max_frames >= 2):
         raise ValueError(f"max_frames = {max_frames!r}: must be an integer >= 2")
