@@ -234,8 +234,9 @@ def fig_workspace(
 
     Infeasible nodes are coloured by their main failing constraint (:func:`main_reason`), with
     a legend (node counts) and the workspace's area (nodes × step², mm²). The view is the
-    workspace grown by ``pad`` mm; the paper's cap y_P = 95 mm (ERRATA 8) and, when the
-    workspace found is mirror-symmetric, its axis (x_P = 97.5 mm on the prototype) are marked.
+    workspace grown by ``pad`` mm; the paper's cap y_P = 95 mm (ERRATA 8) when in view and,
+    when the workspace found is mirror-symmetric, its axis (the paper's x_P = 97.5 mm on the
+    prototype) are marked.
 
     Parameters
     ----------
@@ -899,7 +900,7 @@ def margin_data(design: Design | None = None, *, step: float = 0.5) -> Data:
     -------
     dict of str to ndarray, each of shape (M,)
         One entry per node (M nodes, x_P fastest): ``x_P``, ``y_P`` (mm), ``margin``
-        (dimensionless; NaN on rows no limb reaches: y_P = 0 and above min(L2, L4)) and
+        (dimensionless; NaN outside 0 < y_P ≤ min(L2, L4), i.e. on the row y_P = 0) and
         ``workspace`` (int8, 1 on workspace nodes, else 0).
 
     Raises
@@ -1073,8 +1074,7 @@ def save_all(
     dpi : int
         The resolution of raster formats, dots per inch.
     formats : sequence of str
-        The formats for a folder, each one of :data:`planar2t._mpl.FIGURE_FORMATS`
-        ("png", "svg", "pdf").
+        The formats for a folder, each "png", "svg" or "pdf".
 
     Returns
     -------

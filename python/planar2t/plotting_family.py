@@ -72,8 +72,9 @@ def fig_family_workspaces(
     """The workspace of each analysed mechanism on the comparison's grid, coloured by LCI.
 
     One panel per row that has a mechanism (three panels to a line), on the footprint's grid
-    (:meth:`planar2t.family.Footprint.grid`), LCI clipped to [2, 10]; the rail is drawn from 0
-    to its length, each title gives the workspace area (mm²), and one colour bar serves all.
+    (:meth:`planar2t.family.Footprint.grid`), coloured on [2, 10] with LCI clipped at 10; the
+    rail is drawn from 0 to its length, each title gives the workspace area (mm²), and one
+    colour bar serves all.
 
     Parameters
     ----------
