@@ -147,8 +147,9 @@ def main_reason(reason: npt.NDArray[np.uint32]) -> npt.NDArray[np.int64]:
 def workspace_data(design: Design | None = None, *, step: float = 0.5) -> Data:
     """The data of Fig. 11: the reason code of every node of the design's grid.
 
-    The grid is :func:`planar2t.design_grid` (x_P ∈ [0, L1] on half-integer multiples of the
-    step, 0 ≤ y_P ≤ min(L2, L4)), searched by :func:`planar2t.workspace`.
+    The grid is :func:`planar2t.design_grid`: x_P ∈ [0, L1] at 0.5 mm plus multiples of the
+    step (half-integers at 1 mm, as the paper's grid), 0 ≤ y_P ≤ min(L2, L4); it is searched by
+    :func:`planar2t.workspace`.
 
     Parameters
     ----------
