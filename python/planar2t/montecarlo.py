@@ -22,6 +22,7 @@ from . import _core
 from ._arrays import as_pairs
 from ._core import Design
 from .indices import error_jacobian_batch
+from .kinematics import ik_batch
 from .workspace import workspace
 
 FloatArray = npt.NDArray[np.float64]
@@ -152,7 +153,8 @@ def montecarlo(
     else:
         pts = as_pairs("poses", poses)
     P = len(pts)
-    xa5, xb5, _, _, reason = _core.ik_batch(design, pts, True)
+    q = ik_batch(design, pts)
+    xa5, xb5, reason = q.x_A5, q.x_B5, q.reason
     predicted = np.full((P, 2), np.nan)
     sample_std = np.full((P, 2), np.nan)
     linear_std = np.full((P, 2), np.nan)

@@ -36,10 +36,10 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
 from ._core import Design, Grid
 from ._files import shown
-from .workspace import design_grid
+from .workspace import GlobalIndices, Norm, design_grid, exact_workspace, global_indices
+from .workspace import Path as SearchPath
 
 log = logging.getLogger(__name__)
 
@@ -386,62 +386,71 @@ def _finite_or_nan(v: float) -> float:
 
 #: Objectives that are zero, not NaN, for a design without a workspace.
 _COUNTS = frozenset({"poses", "area_mm2", "exact_area_mm2"})
+_INDICES = tuple(o for o in OBJECTIVES if o not in _COUNTS)
 
 
 def evaluate_design(
     design: Design | None,
     grid: GridSpec | Grid,
     objectives: Sequence[str],
-    norm: str = "spectral",
-    path: str = "rows",
+    norm: Norm = "spectral",
+    path: SearchPath = "rows",
 ) -> list[float]:
     """The objectives of one design; without a workspace (or for None, an invalid parameter
     set) the counts and areas are 0 and every index is NaN."""
     if design is None:
         return [0.0 if o in _COUNTS else math.nan for o in objectives]
     g = grid if isinstance(grid, Grid) else grid.for_design(design)
-    r = _core.global_indices_of(design, g, norm, path)
-    ok = r["poses"] > 0
-    values = {
-        "poses": float(r["poses"]),
-        "area_mm2": float(r["area_mm2"]),
-        "y_min": r["y_range"][0],
-        "y_max": r["y_range"][1],
-        "y_span": r["y_range"][1] - r["y_range"][0],
-        "x_min": r["x_range"][0],
-        "x_max": r["x_range"][1],
-        "mean_LCI": r["mean_LCI"],
-        "best_LCI": r["LCI_range"][0],
-        "worst_LCI": r["LCI_range"][1],
-        "mean_LECI": r["mean_LECI"],
-        "worst_LECI": r["LECI_range"][1],
-        "LECI_best_y": r["LECI_best_y"],
-        "GEC_Tx": r["GEC"][0],
-        "GEC_Ty": r["GEC"][1],
-        "GEP_Tx": r["GEP"][0],
-        "GEP_Ty": r["GEP"][1],
-        "GER_Tx/Ty": r["GER"][0],
-        "GER_Ty/Tx": r["GER"][1],
-    }
+    r = global_indices(design, g, norm=norm, path=path)
+    values = _indices(r)
     out = []
     for o in objectives:
         if o == "exact_area_mm2":
             y_top = g.y[-1]
-            w = _core.exact_workspace_of(design, float(y_top)) if y_top > 0 else None
-            out.append(0.0 if w is None else float(w[1]))
-        elif o in _COUNTS:
-            out.append(values[o])
+            w = exact_workspace(design, y_max=float(y_top)) if y_top > 0 else None
+            out.append(0.0 if w is None else float(w.area_mm2))
+        elif o == "poses":
+            out.append(float(r.poses))
+        elif o == "area_mm2":
+            out.append(float(r.area_mm2))
         else:
-            out.append(_finite_or_nan(values[o]) if ok else math.nan)
+            out.append(_finite_or_nan(values[o]))
     return out
+
+
+def _indices(r: GlobalIndices) -> dict[str, float]:
+    """The objectives other than the counts and areas: NaN for a design without a workspace."""
+    if r.poses == 0:
+        return dict.fromkeys(_INDICES, math.nan)
+    assert r.y_range is not None and r.x_range is not None  # poses > 0: every range is set
+    assert r.LCI_range is not None and r.LECI_range is not None
+    return {
+        "y_min": r.y_range[0],
+        "y_max": r.y_range[1],
+        "y_span": r.y_range[1] - r.y_range[0],
+        "x_min": r.x_range[0],
+        "x_max": r.x_range[1],
+        "mean_LCI": r.mean_LCI,
+        "best_LCI": r.LCI_range[0],
+        "worst_LCI": r.LCI_range[1],
+        "mean_LECI": r.mean_LECI,
+        "worst_LECI": r.LECI_range[1],
+        "LECI_best_y": r.LECI_best_y,
+        "GEC_Tx": r.GEC["Tx"],
+        "GEC_Ty": r.GEC["Ty"],
+        "GEP_Tx": r.GEP["Tx"],
+        "GEP_Ty": r.GEP["Ty"],
+        "GER_Tx/Ty": r.GER["Tx/Ty"],
+        "GER_Ty/Tx": r.GER["Ty/Tx"],
+    }
 
 
 def _evaluate_chunk(
     designs: Sequence[Design | None],
     grid: GridSpec | Grid,
     objectives: Sequence[str],
-    norm: str,
-    path: str,
+    norm: Norm,
+    path: SearchPath,
 ) -> list[list[float]]:
     """The task an executor runs: one batch of designs, one row of objectives per design."""
     return [evaluate_design(d, grid, objectives, norm, path) for d in designs]
