@@ -16,6 +16,8 @@ import planar2t as p2t
 from planar2t import sweeps as sw
 from planar2t.cli import main
 from planar2t.home_store import HomeStore
+from planar2t.sweeps import progress as sweep_progress
+from planar2t.sweeps import run as sweep_run
 
 SWEEP = """
 [parameters]
@@ -288,7 +290,7 @@ def test_ctrl_c_during_a_sweep_exits_130_and_the_same_command_resumes(tmp_path, 
     cfg = tmp_path / "sweep.toml"
     cfg.write_text(SWEEP)  # 6 designs, 3 batches of 2
     argv = ["sweep", str(cfg), "--out", str(tmp_path / "out"), "--no-progress", "--json"]
-    real = sw._evaluate_chunk
+    real = sweep_run._evaluate_chunk
     calls: list[int] = []
 
     def interrupted_at_the_second(*a):  # as a Ctrl-C arriving while the core evaluates
@@ -297,7 +299,7 @@ def test_ctrl_c_during_a_sweep_exits_130_and_the_same_command_resumes(tmp_path, 
             raise KeyboardInterrupt
         return real(*a)
 
-    monkeypatch.setattr(sw, "_evaluate_chunk", interrupted_at_the_second)
+    monkeypatch.setattr(sweep_run, "_evaluate_chunk", interrupted_at_the_second)
     try:
         rc, out, err = _run(argv, capsys)
     except KeyboardInterrupt:
@@ -309,7 +311,7 @@ def test_ctrl_c_during_a_sweep_exits_130_and_the_same_command_resumes(tmp_path, 
         "error": "interrupted", "message": f"interrupted; 1 of 3 batches saved in {str(results)!r}: "
         "run the same command again to resume"}
     calls.clear()
-    monkeypatch.setattr(sw, "_evaluate_chunk", lambda *a: calls.append(1) or real(*a))
+    monkeypatch.setattr(sweep_run, "_evaluate_chunk", lambda *a: calls.append(1) or real(*a))
     rc, out, _ = _run(argv, capsys)
     assert rc == 0 and json.loads(out)["designs"] == 6
     assert len(calls) == 2 + 1  # the two batches left, then the prototype's reference row
@@ -371,7 +373,7 @@ def test_ctrl_c_with_worker_processes_is_one_line_and_leaves_no_worker(tmp_path,
     cfg.write_text(_sweep("chunksize = 2", f'kind = "{kind}"\nworkers = 2\nchunksize = 1'))
     argv = ["sweep", str(cfg), "--out", str(tmp_path / "out"), "--no-progress"]
     steps: list[int] = []
-    real_step = sw._Reporter.step
+    real_step = sweep_progress._Reporter.step
 
     def interrupted_after_two(self):  # as a Ctrl-C arriving while the workers evaluate
         real_step(self)
@@ -379,7 +381,7 @@ def test_ctrl_c_with_worker_processes_is_one_line_and_leaves_no_worker(tmp_path,
         if len(steps) == 2:
             raise KeyboardInterrupt
 
-    monkeypatch.setattr(sw._Reporter, "step", interrupted_after_two)
+    monkeypatch.setattr(sweep_progress._Reporter, "step", interrupted_after_two)
     try:
         rc = main(argv)
     except KeyboardInterrupt:
@@ -390,6 +392,6 @@ def test_ctrl_c_with_worker_processes_is_one_line_and_leaves_no_worker(tmp_path,
     assert err.splitlines() == [f"planar2t: interrupted; 2 of 6 batches saved in {str(results)!r}: "
                                 "run the same command again to resume"], err
     assert multiprocessing.active_children() == []
-    monkeypatch.setattr(sw._Reporter, "step", real_step)
+    monkeypatch.setattr(sweep_progress._Reporter, "step", real_step)
     assert main(argv) == 0
     assert len(json.loads((tmp_path / "out" / "table.json").read_text())["design"]) == 6

@@ -14,6 +14,7 @@ import pytest
 import planar2t as p2t
 from planar2t import sweeps as sw
 from planar2t.exploration_cli import add_sweep_command, run_sweep
+from planar2t.sweeps import run as sweep_run
 
 PAPER_GRID = sw.GridSpec(step=1.0, x_anchor=0.5, y_max=95.0)
 
@@ -152,8 +153,8 @@ def test_interrupted_sweep_resumes_from_its_results_file(tmp_path, monkeypatch) 
     text = path.read_text()
     path.write_text(text[: len(text) - 20])
     calls = []
-    real = sw._evaluate_chunk
-    monkeypatch.setattr(sw, "_evaluate_chunk", lambda *a: calls.append(1) or real(*a))
+    real = sweep_run._evaluate_chunk
+    monkeypatch.setattr(sweep_run, "_evaluate_chunk", lambda *a: calls.append(1) or real(*a))
     got = sw.sweep(s, PAPER_GRID, chunksize=4, results_file=path)
     assert len(calls) == 6 - 1  # 6 batches of 4; the first stayed, the cut one is redone
     _equal(got, ref)

@@ -1,0 +1,152 @@
+"""The designs of a sweep: a full grid or a Latin hypercube of parameter values, completed by
+the constraints and the base design into one (n,) column per parameter (mm).
+"""
+
+from __future__ import annotations
+
+import ast
+import itertools
+import math
+from collections.abc import Mapping, Sequence, Sized
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .._core import Design
+from .._files import shown
+from .expressions import _evaluate, _parse_constraint
+from .parameters import (
+    PARAMETERS,
+    _check_parameter,
+    check_bounds,
+    check_count,
+    check_design_count,
+    check_values,
+)
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class DesignSamples:
+    """Sampled design parameters: one (n,) column per name of :data:`PARAMETERS` (mm). The
+    other parameters (angle ranges, limb planes) come from ``base``; the slider strokes follow
+    the lengths by the paper's rule (``Design(L1=…, …)``)."""
+
+    columns: dict[str, FloatArray]
+    base: Design = field(default_factory=Design.paper)
+
+    def __len__(self) -> int:
+        return len(self.columns["L1"])
+
+    def row(self, k: int) -> dict[str, Any]:
+        """The parameters of design ``k``."""
+        return {p: float(self.columns[p][k]) for p in PARAMETERS}
+
+    def design(self, k: int) -> Design | None:
+        """Design ``k``, or None when its parameters break a rule of :class:`Design`."""
+        try:
+            return Design(
+                **self.row(k),
+                theta1_range=self.base.theta1_range,
+                theta2_range=self.base.theta2_range,
+                limb_planes=self.base.limb_planes,
+            )
+        except ValueError:
+            return None
+
+    def designs(self) -> list[Design | None]:
+        """Every design in order (None for an invalid parameter set)."""
+        return [self.design(k) for k in range(len(self))]
+
+
+def _complete(
+    sampled: dict[str, FloatArray], base: Design | None, constraints: Mapping[str, str | float] | None
+) -> DesignSamples:
+    """Adds the constrained and the fixed parameters to the sampled columns."""
+    b = base if base is not None else Design.paper()
+    n = len(next(iter(sampled.values())))
+    rules: dict[str, tuple[ast.expr | float, set[str]]] = {}
+    exprs = {} if constraints is None else constraints
+    if not isinstance(exprs, Mapping):
+        raise ValueError(f"constraints = {shown(exprs)}: must be a mapping of parameter names")
+    for target, expr in exprs.items():
+        _check_parameter(target, "constraints")
+        if target in sampled:
+            raise ValueError(f"constraints: {target} is both sampled and constrained; give it one of the two")
+        rules[target] = _parse_constraint(target, expr)
+    cols = dict(sampled)
+    for p in PARAMETERS:
+        if p not in cols and p not in rules:
+            cols[p] = np.full(n, float(getattr(b, p)))
+    # Constraints may refer to one another: evaluate them in dependency order.
+    todo = dict(rules)
+    while todo:
+        ready = [t for t, (_, names) in todo.items() if names <= cols.keys()]
+        if not ready:
+            raise ValueError(f"constraints: circular definition among {', '.join(sorted(todo))}")
+        for t in ready:
+            with np.errstate(all="ignore"):
+                value = _evaluate(todo.pop(t)[0], cols)
+            cols[t] = np.broadcast_to(np.asarray(value, dtype=np.float64), (n,)).copy()
+            bad = np.flatnonzero(~np.isfinite(cols[t]))
+            if bad.size:
+                raise ValueError(
+                    f"constraints[{t!r}] = {shown(exprs[t])} is {cols[t][bad[0]]} for design {bad[0]} "
+                    "(a division by zero or an overflow)"
+                )
+    return DesignSamples({p: np.ascontiguousarray(cols[p], dtype=np.float64) for p in PARAMETERS}, b)
+
+
+def grid_designs(
+    values: Mapping[str, Sequence[float]],
+    *,
+    base: Design | None = None,
+    constraints: Mapping[str, str | float] | None = None,
+) -> DesignSamples:
+    """Every combination of the given parameter values (mm), the last parameter varying fastest.
+
+    Parameters not named come from ``constraints`` (expressions over parameter names, e.g.
+    ``{"L4": "L2", "L5": "L3", "L6": "-L3"}``) or from ``base`` (default: the prototype).
+
+    >>> s = grid_designs({"L2": [100, 110], "L3": [20, 22.5]}, constraints={"L4": "L2"})
+    >>> len(s), s.columns["L4"].tolist()
+    (4, [100.0, 100.0, 110.0, 110.0])
+    """
+    if not values:
+        raise ValueError("values is empty: name at least one parameter to sweep")
+    if all(isinstance(vs, Sized) and not isinstance(vs, (str, bytes)) for vs in values.values()):
+        # Counted before the values are converted, as the product is before it is made.
+        check_design_count(math.prod(len(vs) for vs in values.values()), "values")
+    axes = {name: check_values(name, vs, f"values[{shown(name)}]") for name, vs in values.items()}
+    check_design_count(math.prod(len(vs) for vs in axes.values()), "values")
+    rows = np.array(list(itertools.product(*axes.values())), dtype=np.float64)
+    sampled = {name: rows[:, i].copy() for i, name in enumerate(axes)}
+    return _complete(sampled, base, constraints)
+
+
+def lhs_designs(
+    bounds: Mapping[str, tuple[float, float]],
+    n: int,
+    *,
+    seed: int = 0,
+    base: Design | None = None,
+    constraints: Mapping[str, str | float] | None = None,
+) -> DesignSamples:
+    """``n`` designs from a Latin hypercube over the given (low, high) bounds (mm): each
+    parameter's range is cut into n equal strata and each stratum holds one design, drawn with
+    ``np.random.default_rng(seed)``. Other parameters as in :func:`grid_designs`."""
+    n = check_count("n", n, 1)
+    check_design_count(n, "n")
+    seed = check_count("seed", seed, 0)
+    if not bounds:
+        raise ValueError("bounds is empty: name at least one parameter to sweep")
+    checked = {name: check_bounds(name, b, f"bounds[{shown(name)}]") for name, b in bounds.items()}
+    rng = np.random.default_rng(seed)
+    sampled: dict[str, FloatArray] = {}
+    for name, (lo, hi) in checked.items():
+        u = (rng.permutation(int(n)) + rng.random(int(n))) / int(n)
+        sampled[name] = lo + u * (hi - lo)
+    return _complete(sampled, base, constraints)
