@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures as cf
+import doctest
+import importlib
 import json
 import multiprocessing
 import pickle
@@ -163,6 +165,35 @@ def test_interrupted_sweep_resumes_from_its_results_file(tmp_path, monkeypatch) 
     assert calls == []
     with pytest.raises(ValueError, match="holds another sweep"):
         sw.sweep(s, PAPER_GRID, ["poses"], chunksize=4, results_file=path)
+
+
+# A results file as planar2t wrote it before sweeps.py became a package (header and the first of
+# two batches): its fingerprint must still match, or every saved sweep would be refused.
+_EARLIER_RESULTS = (
+    '{"planar2t_sweep": 1, '
+    '"fingerprint": "95308333944f14be01921c6d8956a6d989cf91cfa7fd22a8b4741b5f34720489", '
+    '"designs": 2, "chunksize": 1, "objectives": ["poses", "GEC_Tx"]}\n'
+    '{"chunk": 0, "rows": [[256.0, 1.821001453022128]]}\n'
+)
+
+
+def test_a_results_file_of_an_earlier_version_resumes(tmp_path, monkeypatch) -> None:
+    path = tmp_path / "earlier.jsonl"
+    path.write_text(_EARLIER_RESULTS)
+    calls = []
+    real = sweep_run._evaluate_chunk
+    monkeypatch.setattr(sweep_run, "_evaluate_chunk", lambda *a: calls.append(1) or real(*a))
+    s = sw.grid_designs({"L2": [100, 110]}, constraints={"L4": "L2"})
+    t = sw.sweep(s, sw.GridSpec(step=2.0, y_max=95.0), ["poses", "GEC_Tx"], chunksize=1, results_file=path)
+    assert len(calls) == 1  # batch 1 only: batch 0 is read from the file, not recomputed
+    assert (int(t["poses"][0]), float(t["GEC_Tx"][0])) == (256, 1.821001453022128)
+    assert path.read_text().startswith(_EARLIER_RESULTS)
+
+
+@pytest.mark.parametrize("module", ["run", "sampling"])
+def test_docstring_examples(module) -> None:
+    result = doctest.testmod(importlib.import_module(f"planar2t.sweeps.{module}"))
+    assert result.attempted > 0 and result.failed == 0
 
 
 def test_progress_callback_sees_every_batch() -> None:
