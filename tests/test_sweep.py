@@ -9,6 +9,7 @@ import importlib
 import json
 import multiprocessing
 import pickle
+import warnings
 
 import numpy as np
 import pytest
@@ -188,6 +189,35 @@ def test_a_results_file_of_an_earlier_version_resumes(tmp_path, monkeypatch) -> 
     assert len(calls) == 1  # batch 1 only: batch 0 is read from the file, not recomputed
     assert (int(t["poses"][0]), float(t["GEC_Tx"][0])) == (256, 1.821001453022128)
     assert path.read_text().startswith(_EARLIER_RESULTS)
+
+
+#: What 0.1 wrote for the first batch of a sweep of GER(Tx/Ty), then spelled "GER_Tx/Ty".
+_EARLIER_GER_RESULTS = (
+    '{"planar2t_sweep": 1, '
+    '"fingerprint": "209073697472b6959820c5ac6ca886f192c93d1c5292e1da0ee17b56820de168", '
+    '"designs": 2, "chunksize": 1, "objectives": ["poses", "GER_Tx/Ty"]}\n'
+    '{"chunk": 0, "rows": [[256.0, 1.6454266984854249]]}\n'
+)
+
+
+@pytest.mark.parametrize("spelling", ["GER_TxTy", "GER_Tx/Ty"])
+def test_a_renamed_objective_resumes_a_file_of_0_1(tmp_path, monkeypatch, spelling) -> None:
+    # planar2t.names: the objective is GER_TxTy now; 0.1's file still resumes under either name,
+    # and the old name warns.
+    path = tmp_path / "earlier.jsonl"
+    path.write_text(_EARLIER_GER_RESULTS)
+    calls = []
+    real = sweep_run._evaluate_chunk
+    monkeypatch.setattr(sweep_run, "_evaluate_chunk", lambda *a: calls.append(1) or real(*a))
+    s = sw.grid_designs({"L2": [100, 110]}, constraints={"L4": "L2"})
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        t = sw.sweep(s, sw.GridSpec(step=2.0, y_max=95.0), ["poses", spelling], chunksize=1,
+                     results_file=path)
+    old = [x for x in w if "old spelling" in str(x.message)]
+    assert bool(old) == (spelling == "GER_Tx/Ty")
+    assert len(calls) == 1 and list(t)[-2:] == ["poses", "GER_TxTy"]
+    assert t["GER_TxTy"].tolist() == [1.6454266984854249, 1.2329968059740235]
 
 
 @pytest.mark.parametrize("module", ["run", "sampling"])

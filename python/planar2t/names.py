@@ -113,6 +113,9 @@ DEPRECATED: dict[str, str] = {
     "det_JX": "det_JX_normalised",
 }
 
+#: Each key with a spelling of 0.1, that spelling (results files of 0.1 hash it).
+OLD_SPELLING: dict[str, str] = {new: old for old, new in DEPRECATED.items()}
+
 #: The per-DOF suffixes of 0.1's ``GEC``/``GEP``/``GER`` dicts, each with its key's suffix.
 _DOF_SUFFIX = {"Tx": "Tx", "Ty": "Ty", "Tx/Ty": "TxTy", "Ty/Tx": "TyTx"}
 

@@ -11,6 +11,7 @@ from typing import Any
 
 from .._core import Design, Grid
 from .._files import shown
+from ..names import GLOBAL_ERROR_INDICES
 from ..workspace import GlobalIndices, Norm, design_grid, exact_workspace, global_indices
 from ..workspace import Path as SearchPath
 from .parameters import _number, suggestion
@@ -34,8 +35,8 @@ OBJECTIVES: dict[str, str] = {
     "GEC_Ty": "global error coefficient along Ty",
     "GEP_Tx": "global error proportion along Tx (eq. 36)",
     "GEP_Ty": "global error proportion along Ty",
-    "GER_Tx/Ty": "global error ratio Tx/Ty (eq. 37)",
-    "GER_Ty/Tx": "global error ratio Ty/Tx",
+    "GER_TxTy": "global error ratio Tx/Ty (eq. 37)",
+    "GER_TyTx": "global error ratio Ty/Tx",
     "exact_area_mm2": "area of the continuous workspace below the grid's y_max (mm^2, no grid)",
 }
 
@@ -140,12 +141,7 @@ def _indices(r: GlobalIndices) -> dict[str, float]:
         "mean_LECI": r.mean_LECI,
         "worst_LECI": r.LECI_range[1],
         "LECI_best_y": r.LECI_best_y,
-        "GEC_Tx": r.GEC["Tx"],
-        "GEC_Ty": r.GEC["Ty"],
-        "GEP_Tx": r.GEP["Tx"],
-        "GEP_Ty": r.GEP["Ty"],
-        "GER_Tx/Ty": r.GER["Tx/Ty"],
-        "GER_Ty/Tx": r.GER["Ty/Tx"],
+        **{k: getattr(r, k) for k in GLOBAL_ERROR_INDICES},
     }
 
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from .._core import Design, Grid
 from .._files import shown
+from ..names import OLD_SPELLING, Columns, current
 from .evaluate import DEFAULT_OBJECTIVES, OBJECTIVES, GridSpec, _evaluate_chunk, _grid_spec
 from .executors import _check_start_method, auto_chunksize, run_batches
 from .parameters import PARAMETERS, check_count
@@ -72,7 +73,7 @@ def sweep(
     n = len(items)
     if n == 0:
         raise ValueError("designs is empty: give at least one design")
-    objs = list(DEFAULT_OBJECTIVES if objectives is None else objectives)
+    objs = [current(o) for o in (DEFAULT_OBJECTIVES if objectives is None else objectives)]
     if not objs:
         raise ValueError("objectives is empty: name at least one objective")
     for o in objs:
@@ -96,7 +97,8 @@ def sweep(
 
     store = None
     if results_file is not None:
-        fp = _fingerprint(keys, g, objs, norm, path, chunksize)
+        # Hashed as 0.1 spelled them ("GER_Tx/Ty"), so that its results files still resume.
+        fp = _fingerprint(keys, g, [OLD_SPELLING.get(o, o) for o in objs], norm, path, chunksize)
         header = {"planar2t_sweep": 1, "fingerprint": fp, "designs": n, "chunksize": chunksize,
                   "objectives": objs}
         sizes = [min(chunksize, n - start) for start in starts]
@@ -130,11 +132,11 @@ def sweep(
 
     rows = [row for k in range(len(starts)) for row in done[k]]
     values = np.array(rows, dtype=np.float64).reshape(n, len(objs))
-    table: Table = {
+    table: Table = Columns({
         "design": np.arange(n, dtype=np.int64),
         "valid": np.array([d is not None for d in items]),
         **params,
-    }
+    })
     for i, o in enumerate(objs):
         table[o] = values[:, i].astype(np.int64) if o == "poses" else values[:, i].copy()
     return table
