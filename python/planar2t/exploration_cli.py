@@ -65,6 +65,7 @@ from ._core import Design
 from ._failure import fail
 from ._files import read_toml, shown
 from .design import design_from_mapping
+from .names import current
 from .pareto import Sense, pareto_figure, pareto_front
 from .sweeps import (
     DEFAULT_OBJECTIVES,
@@ -339,6 +340,7 @@ def config_from_mapping(cfg: Mapping[str, Any]) -> SweepConfig:
         raise ValueError("[objectives] needs at least two objectives with 'min' or 'max'")
     checked: dict[str, Sense] = {}
     for o, sense in senses.items():
+        o = current(o)  # 0.1's "GER_Tx/Ty" is GER_TxTy, with a DeprecationWarning
         if o not in OBJECTIVES:
             raise ValueError(f"[objectives]: unknown objective {shown(o)}{suggestion(o, OBJECTIVES)} "
                              f"(the objectives are {', '.join(OBJECTIVES)})")

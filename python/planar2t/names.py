@@ -97,7 +97,17 @@ QUANTITIES: dict[str, Quantity] = dict([
     _q("mean_LECI", "mean LECI", "", "LECI averaged over the workspace nodes", "eq. 35"),
     _q("poses", "SODP", "", "the number of workspace nodes (SODP of eqs. 35-37)", "eq. 35"),
     _q("area_mm2", "area", "mm²", "workspace area on the grid: poses × step²", "Sec. IV-B"),
-    _q("exact_area_mm2", "exact area", "mm²", "workspace area without a grid (quadrature)"),
+    _q("exact_area_mm2", "exact area", "mm²",
+       "area of the continuous workspace below the grid's top, without a grid (quadrature)"),
+    _q("y_min", "lowest y_P", "mm", "the lowest workspace node's y_P"),
+    _q("y_max", "highest y_P", "mm", "the highest workspace node's y_P"),
+    _q("y_span", "y_P span", "mm", "y_max − y_min"),
+    _q("x_min", "leftmost x_P", "mm", "the leftmost workspace node's x_P"),
+    _q("x_max", "rightmost x_P", "mm", "the rightmost workspace node's x_P"),
+    _q("best_LCI", "best LCI", "", "the smallest LCI over the workspace nodes", "eq. 23"),
+    _q("worst_LCI", "worst LCI", "", "the largest LCI over the workspace nodes", "eq. 23"),
+    _q("worst_LECI", "worst LECI", "", "the largest LECI over the workspace nodes", "eq. 31"),
+    _q("LECI_best_y", "best-LECI height", "mm", "y_P of the node with the smallest LECI", "Sec. IV-D"),
 ])
 
 #: The global error indices of eqs. 35–37, Tx's then Ty's, in the order the paper prints them.

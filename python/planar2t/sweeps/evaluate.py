@@ -11,33 +11,17 @@ from typing import Any
 
 from .._core import Design, Grid
 from .._files import shown
-from ..names import GLOBAL_ERROR_INDICES
+from ..names import GLOBAL_ERROR_INDICES, QUANTITIES
 from ..workspace import GlobalIndices, Norm, design_grid, exact_workspace, global_indices
 from ..workspace import Path as SearchPath
 from .parameters import _number, suggestion
 
-#: The objectives a sweep computes, with their meaning (mm, mm², dimensionless indices).
+#: The objectives a sweep computes, with their meaning and unit from :data:`planar2t.names.QUANTITIES`.
 OBJECTIVES: dict[str, str] = {
-    "poses": "workspace nodes of the grid (SODP of eqs. 35-37)",
-    "area_mm2": "poses x step^2 (mm^2)",
-    "y_min": "lowest workspace node y_P (mm)",
-    "y_max": "highest workspace node y_P (mm)",
-    "y_span": "y_max - y_min (mm)",
-    "x_min": "leftmost workspace node x_P (mm)",
-    "x_max": "rightmost workspace node x_P (mm)",
-    "mean_LCI": "mean LCI over the workspace (eq. 23)",
-    "best_LCI": "smallest LCI",
-    "worst_LCI": "largest LCI",
-    "mean_LECI": "mean LECI (eq. 31)",
-    "worst_LECI": "largest LECI",
-    "LECI_best_y": "y_P of the smallest LECI (mm)",
-    "GEC_Tx": "global error coefficient along Tx (eq. 35)",
-    "GEC_Ty": "global error coefficient along Ty",
-    "GEP_Tx": "global error proportion along Tx (eq. 36)",
-    "GEP_Ty": "global error proportion along Ty",
-    "GER_TxTy": "global error ratio Tx/Ty (eq. 37)",
-    "GER_TyTx": "global error ratio Ty/Tx",
-    "exact_area_mm2": "area of the continuous workspace below the grid's y_max (mm^2, no grid)",
+    k: QUANTITIES[k].meaning + "".join(f" ({x})" for x in (QUANTITIES[k].unit, QUANTITIES[k].equation) if x)
+    for k in ("poses", "area_mm2", "y_min", "y_max", "y_span", "x_min", "x_max", "mean_LCI",
+              "best_LCI", "worst_LCI", "mean_LECI", "worst_LECI", "LECI_best_y",
+              "GEC_Tx", "GEC_Ty", "GEP_Tx", "GEP_Ty", "GER_TxTy", "GER_TyTx", "exact_area_mm2")
 }
 
 #: What a sweep computes when no objectives are named: everything but the grid-free area.
