@@ -40,8 +40,30 @@ FloatArray = npt.NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A platform path on a schedule: times ``t`` (N,) s from 0, uniformly spaced by ``dt``, and
-    points ``xy`` (N, 2) mm in the model frame. ``name`` labels logs and figures."""
+    """A platform path on a schedule: N points at equally spaced times.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N,)
+        Sample times (s), N >= 2, increasing in equal steps; stored shifted to start at 0.
+    xy : ndarray, shape (N, 2)
+        Platform points x_P, y_P (mm) in the model frame, one per time.
+    name : str, optional
+        Labels logs and figures.
+
+    Raises
+    ------
+    ValueError
+        Wrong shapes, non-finite values, or times that do not increase in equal steps.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t import Trajectory
+    >>> line = Trajectory(np.array([1.0, 1.5, 2.0]), [[100, 90], [105, 90], [110, 90]], "line")
+    >>> line.t, line.dt, line.steps
+    (array([0. , 0.5, 1. ]), 0.5, 3)
+    """
 
     t: FloatArray
     xy: FloatArray
@@ -67,6 +89,7 @@ class Trajectory:
 
     @property
     def steps(self) -> int:
+        """The number of samples N."""
         return int(self.t.size)
 
     @classmethod
@@ -99,6 +122,7 @@ class Trajectory:
         return cls(a[:, 0], a[:, 1:], Path(path).stem)
 
     def to_csv(self, path: str | Path) -> None:
+        """Writes rows ``t, x, y`` (s, mm, mm) under a header; :meth:`from_csv` reads them back."""
         with open(path, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
             w.writerow(["t", "x", "y"])
@@ -107,8 +131,24 @@ class Trajectory:
 
 
 def paper_circle() -> Trajectory:
-    """The path of Sec. V in the model frame: [110 + sin t, 90 + (cos t − 1)] mm, 73 steps of
-    π/36 s over 2π s (eq. 40 minus the frame offsets, ERRATA reading 9)."""
+    """The circle of Sec. V in the model frame.
+
+    X(t) = [110 + sin t, 90 + (cos t − 1)] mm, a circle of radius 1 mm through (110, 90), at
+    t = k·π/36 s for k = 0..72 (73 steps over 2π s): eq. 40 minus the frame offsets (ERRATA
+    reading 9).
+
+    Returns
+    -------
+    Trajectory
+        ``t`` (73,) s and ``xy`` (73, 2) mm, named ``"circle"``.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> c = p2t.paper_circle()
+    >>> c.steps, round(c.dt, 6), c.xy[18].round(6).tolist()
+    (73, 0.087266, [111.0, 89.0])
+    """
     t = np.arange(73, dtype=np.float64) * (math.pi / 36.0)
     xy = np.column_stack([110.0 + np.sin(t), 90.0 + (np.cos(t) - 1.0)])
     return Trajectory(t.astype(np.float64), xy.astype(np.float64), "circle")
@@ -139,7 +179,23 @@ def joint_path(design: Design, trajectory: Trajectory) -> JointPath:
 
 @dataclass(frozen=True)
 class PIDGains:
-    """Gains of one joint's PID (eq. 42): u in mm for e in mm, K_I in 1/s, K_D in s."""
+    """Gains of one joint's PID (eq. 42), for a correction u in mm from an error e in mm.
+
+    Parameters
+    ----------
+    kp : float
+        Proportional gain K_P (dimensionless).
+    ki : float, optional
+        Integral gain K_I (1/s).
+    kd : float, optional
+        Derivative gain K_D (s).
+
+    Examples
+    --------
+    >>> from planar2t import PAPER_GAINS
+    >>> PAPER_GAINS[1]
+    PIDGains(kp=9.01, ki=18.34, kd=5.45)
+    """
 
     kp: float
     ki: float = 0.0
@@ -164,7 +220,15 @@ class Controller(Protocol):
 
 
 class OpenLoop:
-    """No controller: the IK goals alone (u = 0)."""
+    """No controller: the IK goals alone (u = 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t import OpenLoop
+    >>> OpenLoop().correction(np.array([0.1, -0.1]), np.zeros(2), np.zeros(2))
+    array([0., 0.])
+    """
 
     name = "open"
 
@@ -172,14 +236,38 @@ class OpenLoop:
         """Nothing to reset."""
 
     def correction(self, e: FloatArray, y: FloatArray, q_dot: FloatArray) -> FloatArray:
+        """Zero (mm, shape (2,)) whatever the error."""
         return np.zeros(2)
 
 
 @dataclass
 class JointPID:
-    """Two joint-space PIDs (eqs. 41–43) in the discrete form of the module docstring.
+    """Two joint-space PIDs (eqs. 41–43), one per slider, in the discrete form of the module
+    docstring (integral clamp, derivative on the measurement).
 
-    ``dt``: sample time (s); ``u_max``: bound on the total correction and on K_I·I (mm).
+    Parameters
+    ----------
+    dt : float
+        Sample time (s), > 0: the trajectory's step.
+    gains : tuple of two PIDGains, optional
+        For x_A5 (motor 1) and x_B5 (motor 2); the paper's eq. 43 by default.
+    u_max : float, optional
+        Bound (mm, >= 0) on the total correction and on K_I·I.
+    name : str, optional
+        Labels logs and figures.
+
+    Raises
+    ------
+    ValueError
+        ``dt`` not > 0 or ``u_max`` negative.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t import JointPID, PIDGains
+    >>> pid = JointPID(dt=0.1, gains=(PIDGains(2.0), PIDGains(2.0)), u_max=1.0)
+    >>> pid.correction(np.array([0.1, -0.2]), np.array([60.0, 150.0]), np.zeros(2))
+    array([ 0.2, -0.4])
     """
 
     dt: float
@@ -194,10 +282,13 @@ class JointPID:
             raise ValueError(f"need dt > 0 and u_max >= 0, got {self.dt}, {self.u_max}")
 
     def reset(self) -> None:
+        """Forgets the integral and the previous measurement (before a new run)."""
         self._integral = np.zeros(2)
         self._previous = None
 
     def correction(self, e: FloatArray, y: FloatArray, q_dot: FloatArray) -> FloatArray:
+        """The correction u_k (mm, shape (2,)) from the error e_k (mm), the measurement y_k (mm)
+        and the reference rate q̇_d(t_k) (mm/s), each of shape (2,); advances the state."""
         kp = np.array([g.kp for g in self.gains])
         ki = np.array([g.ki for g in self.gains])
         kd = np.array([g.kd for g in self.gains])

@@ -134,7 +134,37 @@ def design_settings(values: Mapping[str, Any], source: str = "design") -> dict[s
 
 
 def design_from_mapping(values: Mapping[str, Any], source: str = "design") -> Design:
-    """A :class:`Design` from a mapping of parameter names; ``source`` names it in errors."""
+    """A :class:`Design` from a mapping of parameter names, as a design file holds them.
+
+    Parameters
+    ----------
+    values : Mapping[str, Any]
+        Keys of :data:`KEYS` (lengths in mm, ranges as ``[low, high]`` in mm or rad) or of
+        :data:`DEG_KEYS` (angle ranges in degrees), plus optional ``name`` and ``description``
+        strings. Left-out parameters take their defaults (:data:`DERIVED`).
+    source : str, optional
+        What to call the mapping in error messages (a file name, a table).
+
+    Returns
+    -------
+    Design
+        The validated design.
+
+    Raises
+    ------
+    ValueError
+        An unknown key (with the closest known one), a value of the wrong kind, or a design the
+        core refuses; the message names ``source``, the key and the value.
+    TypeError
+        ``values`` is not a mapping.
+
+    Examples
+    --------
+    >>> from planar2t import design_from_mapping
+    >>> d = design_from_mapping({"L2": 120.0, "theta1_range_deg": [10, 80]})
+    >>> d.L2, d.L4
+    (120.0, 120.0)
+    """
     kwargs = design_settings(values, source)
     try:
         return Design(**kwargs)
@@ -143,10 +173,34 @@ def design_from_mapping(values: Mapping[str, Any], source: str = "design") -> De
 
 
 def load_design(path: str | Path) -> Design:
-    """Reads a design from a TOML file (keys as in :data:`KEYS` or :data:`DEG_KEYS`; missing keys
-    take their defaults, :data:`DERIVED`). Any failure is a ValueError naming the file: a path
-    that is empty, missing, not a regular file or larger than 1 MiB, text that is not UTF-8 or
-    not TOML, and every bad key or value (named too)."""
+    """Reads a design from a TOML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A TOML file with keys as in :data:`KEYS` or :data:`DEG_KEYS` (mm, rad, or degrees for
+        the ``*_deg`` keys); missing keys take their defaults (:data:`DERIVED`).
+
+    Returns
+    -------
+    Design
+        The design the file describes.
+
+    Raises
+    ------
+    ValueError
+        Naming the file: a path that is empty, missing, not a regular file or larger than
+        1 MiB, text that is not UTF-8 or not TOML, and every bad key or value (named too).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import planar2t as p2t
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "long.toml"
+    >>> _ = path.write_text("L2 = 120.0")
+    >>> p2t.load_design(path).L4
+    120.0
+    """
     values, source = read_toml(path, "design file")
     return design_from_mapping(values, source=source)
 
@@ -209,14 +263,62 @@ def settings_to_toml(design: Design, settings: Mapping[str, Any], name: str | No
 
 
 def design_to_toml(design: Design, name: str | None = None) -> str:
-    """The TOML text of a design with only the parameters its defaults do not reproduce;
-    :func:`load_design` reads it back to an equal design."""
+    """The TOML text of a design with only the parameters its defaults do not reproduce.
+
+    The parameters left out follow as comments with the values they derive to (angles also in
+    degrees); :func:`load_design` reads the text back to an equal design.
+
+    Parameters
+    ----------
+    design : Design
+        The design to write.
+    name : str, optional
+        A ``name`` key to put first (any string round-trips).
+
+    Returns
+    -------
+    str
+        TOML text, lengths in mm and angles in rad.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> text = p2t.design_to_toml(p2t.design_from_mapping({"L2": 120.0}))
+    >>> text.splitlines()[1]
+    'L2 = 120.0'
+    """
     return settings_to_toml(design, minimal_settings(design), name)
 
 
 def save_design(design: Design, path: str | Path, name: str | None = None) -> None:
-    """Writes a design to a TOML file (through a temporary file, so a failed write leaves any
-    existing file whole)."""
+    """Writes a design to a TOML file, as :func:`design_to_toml` formats it.
+
+    The text goes to a temporary file beside ``path`` first, so a failed write leaves any
+    existing file whole.
+
+    Parameters
+    ----------
+    design : Design
+        The design to write.
+    path : str or Path
+        The file to write (replaced if it exists).
+    name : str, optional
+        A ``name`` key for the file.
+
+    Raises
+    ------
+    ValueError
+        The file cannot be written; the message names it and the reason.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import planar2t as p2t
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "paper.toml"
+    >>> p2t.save_design(p2t.Design.paper(), path, name="prototype")
+    >>> p2t.load_design(path) == p2t.Design.paper()
+    True
+    """
     p = Path(path)
     tmp = p.with_name(f".{p.name}.tmp")
     try:

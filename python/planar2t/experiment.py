@@ -65,8 +65,28 @@ PAPER_TABLE3: dict[str, dict[str, float]] = table3()
 
 @dataclass(frozen=True)
 class ExperimentResult:
-    """The log of a run as arrays (one per column of :data:`COLUMNS`, shape (steps,)), its
-    ``metadata``, whether it ``completed`` and, if not, the ``error`` that stopped it."""
+    """The log of a run: one array per column of :data:`COLUMNS`.
+
+    Parameters
+    ----------
+    columns : dict of str to ndarray, shape (steps,)
+        The log's columns (mm, pulses, s; see :data:`COLUMNS`); ``result[name]`` reads one.
+    metadata : dict, optional
+        Design, controller, trajectory and port of the run, as the log's header holds them.
+    completed : bool, optional
+        Whether every step ran.
+    error : str or None, optional
+        What stopped an incomplete run.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t import ExperimentResult
+    >>> from planar2t.experiment import COLUMNS
+    >>> r = ExperimentResult({n: np.zeros(3) for n in COLUMNS})
+    >>> r.steps, r.rmse()["rmse_xy"]
+    (3, 0.0)
+    """
 
     columns: dict[str, FloatArray]
     metadata: dict[str, Any] = field(default_factory=dict)
@@ -74,10 +94,12 @@ class ExperimentResult:
     error: str | None = None
 
     def __getitem__(self, name: str) -> FloatArray:
+        """The column ``name``, shape (steps,)."""
         return self.columns[name]
 
     @property
     def steps(self) -> int:
+        """The number of logged steps."""
         return int(self.columns["step"].size)
 
     def rmse(self) -> dict[str, float]:
@@ -255,6 +277,51 @@ def run_trajectory(robot: Robot, trajectory: Trajectory | None = None,
     compute e_k and u_k, send q_d(t_{k+1}) + u_k (the last step holds q_d(t_N−1) + u), log the
     row. ``on_step(k, row)`` is called after each logged step (a test hook; an exception from it
     stops the run like any other).
+
+    Parameters
+    ----------
+    robot : Robot
+        A homed robot (on hardware or on the emulator).
+    trajectory : Trajectory, optional
+        The path (model frame, mm, on a uniform schedule); :func:`paper_circle` by default.
+    controller : {"open", "pid"} or Controller, optional
+        ``"open"``: the IK goals alone; ``"pid"``: :class:`JointPID` with the gains of eq. 43;
+        or any object with ``name``, ``reset()`` and ``correction(e, y, q_dot)``.
+    log : str or Path, optional
+        A CSV file written step by step (a ``# key: value`` header, then one row per step).
+    port : str, optional
+        Recorded in the metadata.
+    approach : bool, optional
+        Move to the path's start first.
+    on_step : callable, optional
+        ``on_step(k, row)`` after each logged step.
+
+    Returns
+    -------
+    ExperimentResult
+        The log as arrays; :meth:`ExperimentResult.rmse` gives the rows of Table 3.
+
+    Raises
+    ------
+    SafetyError
+        The approach or the path fails a check before the run (nothing was sent).
+    RobotError
+        The hardware faulted during the run; the exception carries ``experiment_result``
+        (the steps so far) and ``stop_report``.
+
+    Examples
+    --------
+    A five-step line on the emulator:
+
+    >>> import planar2t as p2t
+    >>> line = p2t.Trajectory.from_function(lambda t: (110.0 + t, 90.0 + 0 * t),
+    ...                                     duration=0.4, steps=5, name="line")
+    >>> with p2t.emulator_session(time_scale=4) as (robot, emu):
+    ...     start = p2t.ik(robot.design, 110.0, 90.0)
+    ...     robot.home_declared(start.x_A5, start.x_B5)
+    ...     result = p2t.run_trajectory(robot, line, "pid")
+    >>> result.completed, result.steps, result["desired_x"].tolist()
+    (True, 5, [110.0, 110.1, 110.2, 110.3, 110.4])
     """
     trajectory = trajectory or paper_circle()
     try:

@@ -55,8 +55,16 @@ WATCHDOG_UNIT_S = 0.020  # Bus Watchdog (98) unit
 
 
 class SafetyError(ValueError):
-    """A request refused before anything was sent. ``check`` names the failed check:
-    ``"not homed"``, ``"stroke"``, ``"reachability"``, ``"interference"`` or ``"speed"``."""
+    """A request refused before anything was sent to the servos (a :class:`ValueError`).
+
+    Parameters
+    ----------
+    check : str
+        The failed check: ``"not homed"``, ``"stroke"``, ``"reachability"``,
+        ``"interference"`` or ``"speed"``; kept as the attribute ``check``.
+    message : str
+        What was asked and why it was refused; the exception's text is ``"check: message"``.
+    """
 
     def __init__(self, check: str, message: str) -> None:
         super().__init__(f"{check}: {message}")
@@ -64,7 +72,10 @@ class SafetyError(ValueError):
 
 
 class RobotError(RuntimeError):
-    """The hardware reported a fault (a hardware alert, or a servo that stopped answering)."""
+    """The hardware reported a fault (a hardware alert, or a servo that stopped answering).
+
+    A :class:`RuntimeError`: unlike :class:`SafetyError`, it comes after bytes were sent.
+    """
 
 
 @dataclass(frozen=True)
@@ -77,6 +88,29 @@ class Transmission:
     17.5 mm applies to the joint coordinates too (66.411 + 17.5 = 83.911). The paper prints a Y
     offset of 50.95 mm, but its own numbers (152.95 in eq. 40, 90 in the model path) need 62.95
     (ERRATA reading 9); the default is 62.95 so that eq. 40 and the model path agree.
+
+    Parameters
+    ----------
+    pitch_mm : float, optional
+        Lead of the screws (mm per revolution), > 0.
+    pulses_per_rev : int, optional
+        Encoder pulses per shaft revolution, > 0 (4096 for the Dynamixel servos).
+    signs : tuple of two int, optional
+        Per axis, +1 or −1.
+    x_offset_mm, y_offset_mm : float, optional
+        Robot frame minus model frame (mm).
+
+    Raises
+    ------
+    ValueError
+        A non-positive pitch or pulse count, or signs other than two of ±1.
+
+    Examples
+    --------
+    >>> from planar2t import Transmission
+    >>> t = Transmission()
+    >>> t.pulses_per_mm, t.to_robot_frame(110.0, 90.0)
+    (2048.0, (127.5, 152.95))
     """
 
     pitch_mm: float = 2.0
@@ -94,6 +128,7 @@ class Transmission:
 
     @property
     def pulses_per_mm(self) -> float:
+        """Encoder pulses per mm of slider travel."""
         return self.pulses_per_rev / self.pitch_mm
 
     def mm_per_s(self, rpm: float) -> float:
@@ -180,7 +215,46 @@ class Robot:
 
     Construction pings both servos, reads their Status Return Level, puts them in extended
     position mode with an unlimited profile, clears a tripped Bus Watchdog and turns torque on;
-    if any of it fails, torque is turned off again before the error propagates.
+    if any of it fails, torque is turned off again before the error propagates. As a context
+    manager the robot stops (torque off) on leaving.
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism's dimensions (mm, rad).
+    bus : planar2t.dynamixel.Bus
+        An open bus with both servos on it.
+    ids : sequence of two int, optional
+        Servo IDs of axis A (x_A5) and axis B (x_B5), different.
+    transmission : Transmission, optional
+        Lead screws and frames; the prototype's by default.
+    max_joint_speed : float, optional
+        Bound on the slider speed between consecutive goals (mm/s, > 0).
+    clock, sleep : callable, optional
+        Time source and sleep (s).
+    home_store : HomeStore, optional
+        Where the home is kept between processes.
+    watchdog_slack : float, optional
+        Factor (> 0) widening the Bus Watchdog period.
+
+    Raises
+    ------
+    ValueError
+        Bad ``ids``, ``max_joint_speed`` or ``watchdog_slack``.
+    planar2t.dynamixel.DynamixelError
+        A servo does not answer or reports an error during the setup.
+
+    Examples
+    --------
+    On the emulator (:func:`emulator_session`); on hardware the bus is
+    ``Bus("/dev/ttyUSB0")``:
+
+    >>> import planar2t as p2t
+    >>> with p2t.emulator_session(time_scale=4) as (robot, emu):
+    ...     start = p2t.ik(robot.design, 110.0, 90.0)
+    ...     robot.home_declared(start.x_A5, start.x_B5)
+    ...     [round(q, 3) for q in robot.joints()]
+    [66.411, 153.589]
     """
 
     def __init__(self, design: Design, bus: Bus, ids: Sequence[int] = (1, 2),
@@ -811,6 +885,39 @@ def emulator_session(design: Design | None = None, transmission: Transmission | 
     a busy machine should not cut a demo or a test short).
     ``table`` picks the servo model; other keywords go to the Emulator (``faults``, ``seed``,
     ...). The robot is stopped (torque off) on leaving.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The mechanism (mm, rad); the paper's prototype by default.
+    transmission : Transmission, optional
+        Lead screws and frames; the prototype's by default.
+    ids : sequence of int, optional
+        The emulated servos' IDs (axis A, axis B).
+    home : tuple of two float, optional
+        Carriage positions x_A5, x_B5 at power-on (mm).
+    time_scale : float, optional
+        How many times faster than real time the emulator and the schedule run.
+    baud : int, optional
+        Baud rate of the pty link (bit/s).
+    watchdog_slack : float, optional
+        Factor widening the Bus Watchdog period.
+    **emulator_kwargs
+        Passed to the emulator (``table``, ``faults``, ``seed``, ...).
+
+    Yields
+    ------
+    tuple of (Robot, Emulator)
+        The robot, not homed, and the emulator serving it.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> with p2t.emulator_session(time_scale=4) as (robot, emu):
+    ...     start = p2t.ik(robot.design, 110.0, 90.0)
+    ...     robot.home_declared(start.x_A5, start.x_B5)
+    ...     [round(q, 3) for q in robot.joints()]
+    [66.411, 153.589]
     """
     from .dynamixel import Bus
 
