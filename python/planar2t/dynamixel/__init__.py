@@ -12,6 +12,7 @@ Self-contained: imports nothing else of planar2t. Layers, bottom up:
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 from .bus import Bus, GroupRead, LatencyWarning, PingInfo
@@ -96,6 +97,13 @@ __all__ = [
     "register",
     "table_for",
 ]
+
+# pdoc documents the members it finds in the module's namespace, never through __getattr__, so a
+# documentation build loads the lazy names up front (the emulator runs nothing on import).
+if "pdoc" in sys.modules:
+    from .emulator import Emulator, InProcessPort, ManualClock, PtyServer  # noqa: F401
+    from .faults import Fault, FaultInjector  # noqa: F401
+    from .virtual_servo import GoalRecord, VirtualServo  # noqa: F401
 
 
 def __getattr__(name: str) -> Any:
