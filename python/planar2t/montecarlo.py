@@ -70,6 +70,32 @@ class MonteCarloResult:
     nonlinearity from the sampling noise), ``bias`` the mean pose error (zero to first order),
     ``failed`` the samples per pose whose perturbed mechanism does not assemble. Rows of poses
     outside the workspace are NaN.
+
+    Parameters
+    ----------
+    design : Design
+        The nominal design.
+    poses : ndarray, shape (P, 2)
+        The poses (x_P, y_P), mm.
+    sigma : ndarray, shape (7,)
+        Standard deviation of each error source of eq. 39 (mm), in :data:`ERROR_SOURCES` order.
+    n : int
+        Samples per pose.
+    seed : int
+        Seed of the draws.
+    predicted_std, sample_std, linear_std, bias : ndarray, shape (P, 2)
+        As above, mm; columns Tx, Ty.
+    failed : ndarray of int, shape (P,)
+        Samples per pose that do not assemble.
+
+    Examples
+    --------
+    At one σ for all sources the prediction is σ·LEC (eq. 32; LEC = 1.906 and 1.042 at this pose):
+
+    >>> import planar2t as p2t
+    >>> r = p2t.montecarlo(p2t.Design.paper(), [[110.0, 90.0]], sigma=0.01, n=500, seed=1)
+    >>> r.predicted_std.round(5).tolist(), r.failed.tolist()
+    ([[0.01906, 0.01042]], [0])
     """
 
     design: Design
@@ -129,13 +155,41 @@ def montecarlo(
     seed: int = 0,
     mode: Mode = "up",
 ) -> MonteCarloResult:
-    """Perturbs the seven error sources of eq. 38 with independent normal errors (σ in mm, see
-    :func:`sigma_vector`) ``n`` times at each pose (an (N, 2) array of (x_P, y_P); default: the
-    workspace nodes of :func:`planar2t.design_grid`), solves the exact FK of every perturbed
-    mechanism and compares the spread of the pose error per DOF with the first-order prediction.
+    """Monte-Carlo check of the first-order error model (eq. 38) at each pose.
 
-    Draws come from ``np.random.default_rng(seed)``, pose by pose, so a result is reproducible.
+    Perturbs the seven error sources of eq. 39 with independent normal errors ``n`` times at
+    each pose, solves the exact FK of every perturbed mechanism and compares the spread of the
+    pose error per DOF with the first-order prediction. Draws come from
+    ``np.random.default_rng(seed)``, pose by pose, so a result is reproducible.
 
+    Parameters
+    ----------
+    design : Design
+        The nominal design.
+    poses : array_like, shape (N, 2), optional
+        Poses (x_P, y_P), mm; default: the workspace nodes of :func:`planar2t.design_grid`.
+    sigma : float, sequence of 7 float, or mapping of str to float, optional
+        Standard deviations (mm, >= 0, not all 0): one for every source, one per source in
+        :data:`ERROR_SOURCES` order, or by source name (missing sources 0).
+    n : int, optional
+        Samples per pose, >= 2.
+    seed : int, optional
+        Seed of the generator.
+    mode : {"up", "down"}, optional
+        Assembly mode of the FK.
+
+    Returns
+    -------
+    MonteCarloResult
+        Sampled, linear and predicted standard deviations (N, 2) mm, bias and failures.
+
+    Raises
+    ------
+    ValueError
+        A bad ``n`` or ``sigma`` (naming the source), bad ``poses``, or no workspace to default to.
+
+    Examples
+    --------
     >>> import planar2t as p2t
     >>> r = p2t.montecarlo(p2t.Design.paper(), [[97.5, 80.0]], sigma=1e-3, n=4000, seed=1)
     >>> bool(abs(r.nonlinearity[0, 0] - 1.0) < 1e-3)
@@ -198,7 +252,40 @@ def montecarlo_scan(
     *,
     seed: int = 0,
 ) -> list[MonteCarloResult]:
-    """:func:`montecarlo` with one σ (mm, all sources) after another, same poses and seed."""
+    """:func:`montecarlo` with one σ (mm, all sources) after another, same poses and seed.
+
+    Parameters
+    ----------
+    design : Design
+        The nominal design.
+    poses : array_like, shape (N, 2) or None
+        Poses (x_P, y_P), mm; None for the workspace nodes.
+    sigmas : sequence of float
+        The σ values (mm), at least one.
+    n : int, optional
+        Samples per pose.
+    seed : int, optional
+        Seed of every run.
+
+    Returns
+    -------
+    list of MonteCarloResult
+        One per σ, in order.
+
+    Raises
+    ------
+    ValueError
+        ``sigmas`` empty, or as :func:`montecarlo`.
+
+    Examples
+    --------
+    The first-order model holds better as σ shrinks:
+
+    >>> import planar2t as p2t
+    >>> runs = p2t.montecarlo_scan(p2t.Design.paper(), [[110.0, 90.0]], [0.001, 0.1], n=200)
+    >>> [float(r.sigma[0]) for r in runs]
+    [0.001, 0.1]
+    """
     if len(sigmas) == 0:
         raise ValueError("sigmas is empty: give at least one sigma (mm)")
     return [montecarlo(design, poses, float(sg), n, seed=seed) for sg in sigmas]
@@ -206,7 +293,25 @@ def montecarlo_scan(
 
 def montecarlo_figure(result: MonteCarloResult) -> Any:
     """Maps of the ratio sampled/predicted std over the poses for Tx and Ty, and their
-    histogram with the ±2 standard-error band of the sampling (matplotlib Figure, Agg)."""
+    histogram with the ±2 standard-error band of the sampling.
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+        A run of :func:`montecarlo`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels (Tx map, Ty map, histogram), drawn without pyplot (Agg).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> r = p2t.montecarlo(p2t.Design.paper(), [[110.0, 90.0], [100.0, 80.0]], n=100)
+    >>> len(p2t.montecarlo_figure(r).axes)  # three panels and two colour bars
+    5
+    """
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(13, 4), layout="constrained")
@@ -237,7 +342,30 @@ def montecarlo_figure(result: MonteCarloResult) -> Any:
 
 def montecarlo_scan_figure(results: Sequence[MonteCarloResult]) -> Any:
     """Agreement against σ: the workspace mean and range of sampled/predicted std per DOF, and
-    the largest deviation of sampled/linear std (same draws) from 1 (matplotlib Figure, Agg)."""
+    the largest deviation of sampled/linear std (same draws) from 1.
+
+    Parameters
+    ----------
+    results : sequence of MonteCarloResult
+        Runs at increasing σ, as :func:`montecarlo_scan` returns them; at least one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels over σ (mm, log scale), drawn without pyplot (Agg).
+
+    Raises
+    ------
+    ValueError
+        ``results`` empty.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> runs = p2t.montecarlo_scan(p2t.Design.paper(), [[110.0, 90.0]], [0.001, 0.1], n=100)
+    >>> len(p2t.montecarlo_scan_figure(runs).axes)
+    2
+    """
     from matplotlib.figure import Figure
 
     if len(results) == 0:

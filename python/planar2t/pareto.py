@@ -48,6 +48,28 @@ def pareto_front(table: Mapping[str, np.ndarray], senses: Mapping[str, Sense]) -
     """A boolean mask of the non-dominated rows: no other row is at least as good on every
     objective and strictly better on one. Equal rows do not dominate each other.
 
+    Parameters
+    ----------
+    table : mapping of str to ndarray, shape (n,)
+        Columns of a sweep table (any units), one value per design.
+    senses : mapping of str to {"min", "max"}
+        The objective columns (at least two) and whether each is minimised or maximised.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+        True for the rows on the front; rows with a NaN objective are never on it.
+
+    Raises
+    ------
+    ValueError
+        Fewer than two objectives, an objective that is not a column, or a sense other than
+        ``"min"``/``"max"``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t import pareto_front
     >>> t = {"area": np.array([1.0, 2.0, 2.0, 3.0]), "gec": np.array([1.0, 1.5, 2.0, 3.0])}
     >>> pareto_front(t, {"area": "max", "gec": "min"}).tolist()
     [True, True, False, True]
@@ -83,7 +105,40 @@ def pareto_figure(
 ) -> Any:
     """Every feasible design (grey) and the Pareto front (coloured) for each pair of objectives
     — one panel for two objectives, the lower triangle of a matrix for more — with ``reference``
-    (a row of objective values, e.g. the prototype's) as a star. A matplotlib Figure (Agg)."""
+    (a row of objective values, e.g. the prototype's) as a star.
+
+    Parameters
+    ----------
+    table : mapping of str to ndarray, shape (n,)
+        Columns of a sweep table.
+    senses : mapping of str to {"min", "max"}
+        The objectives, at least two, as for :func:`pareto_front`.
+    front : ndarray of bool, shape (n,), optional
+        A precomputed front; computed here by default.
+    reference : mapping of str to float, optional
+        Objective values of a design to mark.
+    reference_label : str, optional
+        Its legend entry.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Drawn without pyplot (Agg); its title counts the front and the feasible designs.
+
+    Raises
+    ------
+    ValueError
+        As :func:`pareto_front`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t import pareto_figure
+    >>> t = {"area": np.array([1.0, 2.0, 2.0, 3.0]), "gec": np.array([1.0, 1.5, 2.0, 3.0])}
+    >>> fig = pareto_figure(t, {"area": "max", "gec": "min"}, reference={"area": 2.0, "gec": 1.2})
+    >>> fig.get_suptitle()
+    '3 non-dominated of 4 feasible designs'
+    """
     from matplotlib.figure import Figure
 
     f = _objective_matrix(table, senses)
