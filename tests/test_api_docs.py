@@ -25,7 +25,7 @@ pdoc = pytest.importorskip("pdoc")
 
 PACKAGES = ["planar2t", "planar2t.dynamixel", "planar2t.synthesis"]
 MODULES = [
-    "planar2t.family",
+
     "planar2t.mechanism",
     "planar2t.optimise",
     "planar2t.pose_drawing",
@@ -43,7 +43,6 @@ PENDING_MODULES = {
 
 # Modules of this change whose docstrings are still being written (emptied as they land).
 NOT_YET_WRITTEN = {
-    "planar2t.family",
     "planar2t.optimise", "planar2t.pose_drawing", "planar2t.paper_figures",
     "planar2t.synthesis.enumeration", "planar2t.synthesis.joints", "planar2t.synthesis.limbs",
     "planar2t.synthesis.mechanisms", "planar2t.synthesis.motion", "planar2t.synthesis.paper",

@@ -69,7 +69,36 @@ TOPOLOGY_SETS = ("fig3", "all")
 
 @dataclass(frozen=True)
 class Footprint:
-    """The dimensions every mechanism of the comparison shares (mm, rad)."""
+    """The dimensions every mechanism of the comparison shares (mm, rad).
+
+    Parameters
+    ----------
+    rail : float, optional
+        Length of the base rail (mm), at least 3·half_bar.
+    rod : float, optional
+        Rod length (mm) of limb A (and of limb B unless ``rod_B``).
+    half_bar : float, optional
+        Half length of the parallelograms' bars and of the carriages (mm).
+    rod_diameter : float, optional
+        Rod diameter for the interference check (mm).
+    guide_angle : float, optional
+        Inclination of limb A's passive slider guides (rad, in (0, π/2)); limb B's mirror it.
+    rod_B : float, optional
+        Limb B's rod length when it differs (mm).
+
+    Raises
+    ------
+    ValueError
+        A length that is not positive, a rail shorter than 3·half_bar, or a guide angle
+        outside (0, π/2).
+
+    Examples
+    --------
+    >>> from planar2t.family import Footprint
+    >>> fp = Footprint()
+    >>> fp.area_mm2, fp.grid(5.0).shape
+    (19500.0, (41, 79))
+    """
 
     rail: float = 195.0
     rod: float = 100.0
@@ -113,7 +142,29 @@ class Footprint:
 
 
 def limb_joints(name: str) -> list[str]:
-    """``"PaPP"`` → ``["Pa", "P", "P"]``: a limb's joints in chain order."""
+    """A limb's joints in chain order.
+
+    Parameters
+    ----------
+    name : str
+        A limb written in the joints P, R and Pa, e.g. ``"PaPP"``.
+
+    Returns
+    -------
+    list of str
+        One entry per joint.
+
+    Raises
+    ------
+    ValueError
+        A name that is not made of P, R and Pa.
+
+    Examples
+    --------
+    >>> from planar2t.family import limb_joints
+    >>> limb_joints("PaPP")
+    ['Pa', 'P', 'P']
+    """
     tokens = re.findall(r"Pa|P|R", name)
     if "".join(tokens) != name or not tokens:
         raise ValueError(f"limb {name!r}: must be written in the joints P, R and Pa")
@@ -125,7 +176,34 @@ def _mirror_angle(a: float, side: int) -> float:
 
 
 def design_limb(name: str, side: int, fp: Footprint) -> Limb:
-    """One limb of the default dimensioning (see the module's docstring); ``side`` 0 is A."""
+    """One limb of the default dimensioning (see the module's docstring).
+
+    Parameters
+    ----------
+    name : str
+        The limb, e.g. ``"PPa"``.
+    side : {0, 1}
+        0 for limb A (left), 1 for limb B (mirrored about x = L1/2).
+    fp : Footprint
+        The shared dimensions (mm, rad).
+
+    Returns
+    -------
+    planar2t.mechanism.Limb
+        Its joints with ranges (mm or rad), the actuated joint and any locked one.
+
+    Raises
+    ------
+    ValueError
+        A name that is not made of P, R and Pa, or joints the engine's Limb refuses.
+
+    Examples
+    --------
+    >>> from planar2t.family import Footprint, design_limb
+    >>> limb = design_limb("PPa", 0, Footprint())
+    >>> [j.type for j in limb.joints], limb.actuated, limb.joints[0].range
+    (['P', 'Pa'], 0, (22.5, 150.0))
+    """
     letters = limb_joints(name)
     h, rail = fp.half_bar, fp.rail
     rod = fp.rod if side == 0 or fp.rod_B is None else fp.rod_B
@@ -178,8 +256,35 @@ def dimension(
     *,
     branches: tuple[int, int] | None = None,
 ) -> Mechanism:
-    """The default dimensioning of a synthesized mechanism (or a name such as ``"PP-PaPa"``).
-    ``branches`` fixes the working branches; by default the pair with the most workspace."""
+    """The default dimensioning of a synthesized mechanism, for the general engine.
+
+    Parameters
+    ----------
+    m : planar2t.synthesis.Mechanism or str
+        A result of :func:`planar2t.synthesize`, or a name such as ``"PP-PaPa"`` (two limbs).
+    footprint : Footprint, optional
+        The shared dimensions; the prototype's by default.
+    branches : tuple of two int, optional
+        The working branches (±1 per limb); by default the pair with the most workspace nodes
+        on a 5 mm grid.
+
+    Returns
+    -------
+    planar2t.mechanism.Mechanism
+        The dimensioned mechanism (mm, rad).
+
+    Raises
+    ------
+    ValueError
+        Not two limbs, or a limb or mechanism the engine refuses.
+
+    Examples
+    --------
+    >>> from planar2t.family import dimension
+    >>> m = dimension("PPa-PPa")  # the 2-PPa, in the paper's branches
+    >>> m.name, [limb.branch for limb in m.limbs]
+    ('PPa-PPa', [1, -1])
+    """
     fp = footprint or Footprint()
     a_name, b_name = _limb_names(m)
     a, b = design_limb(a_name, 0, fp), design_limb(b_name, 1, fp)
@@ -201,7 +306,30 @@ def dimension(
 
 @dataclass(frozen=True)
 class FamilyRow:
-    """One mechanism of the comparison: its indices, or why it is not analysed."""
+    """One mechanism of the comparison: its indices, or why it is not analysed.
+
+    Parameters
+    ----------
+    name : str
+        The mechanism's name, e.g. ``"PPa-PPa"``.
+    group : str
+        Its group in the synthesis (``"fig3"``, ...).
+    mechanism : planar2t.mechanism.Mechanism or None
+        The dimensioned mechanism; None when the engine cannot take it.
+    indices : planar2t.mechanism.MechanismGlobalIndices or None
+        Workspace area (mm²) and global indices over the singularity-free nodes.
+    footprint_mm2 : float
+        The footprint the area is divided by (mm²).
+    note : str, optional
+        Why a workspace is empty, a mechanism not analysable, or an idle DOF locked.
+
+    Examples
+    --------
+    >>> from planar2t import family
+    >>> row = family.analyse(family.dimension("PPa-PPa"), "fig3", step=5.0)
+    >>> row.indices.poses, row.indices.area_mm2, round(row.area_per_footprint, 4)
+    (50, 1250.0, 0.0641)
+    """
 
     name: str
     group: str
@@ -212,9 +340,11 @@ class FamilyRow:
 
     @property
     def area_per_footprint(self) -> float:
+        """Workspace area over the footprint (dimensionless); NaN when not analysed."""
         return self.indices.area_mm2 / self.footprint_mm2 if self.indices else float("nan")
 
     def to_dict(self) -> dict[str, Any]:
+        """The row as plain values: name, group, note, and the indices with the branches."""
         d: dict[str, Any] = {"name": self.name, "group": self.group, "note": self.note}
         if self.indices is not None:
             d.update(self.indices.to_dict())
@@ -235,7 +365,31 @@ def _why_empty(m: Mechanism, fp: Footprint) -> str:
 
 
 def topologies(which: str, synthesis: Synthesis | None = None) -> list[SynthesizedMechanism]:
-    """The synthesized mechanisms of a set: ``fig3`` (the six of Fig. 3) or ``all`` (70)."""
+    """The synthesized mechanisms of a set.
+
+    Parameters
+    ----------
+    which : {"fig3", "all"}
+        The six of Fig. 3, or all 70 of the synthesis.
+    synthesis : planar2t.synthesis.Synthesis, optional
+        A synthesis to take them from; :func:`planar2t.synthesize` by default.
+
+    Returns
+    -------
+    list of planar2t.synthesis.Mechanism
+        In the synthesis's order.
+
+    Raises
+    ------
+    ValueError
+        ``which`` not one of :data:`TOPOLOGY_SETS`.
+
+    Examples
+    --------
+    >>> from planar2t.family import topologies
+    >>> len(topologies("fig3")), len(topologies("all")), topologies("fig3")[0].name
+    (6, 70, 'PP-PP')
+    """
     if which not in TOPOLOGY_SETS:
         raise ValueError(f"topologies = {which!r}: must be one of {', '.join(TOPOLOGY_SETS)}")
     s = synthesis or synthesize()
@@ -245,7 +399,31 @@ def topologies(which: str, synthesis: Synthesis | None = None) -> list[Synthesiz
 def analyse(mech: Mechanism, group: str, footprint: Footprint | None = None, step: float = 1.0) -> FamilyRow:
     """One row of the comparison: a mechanism's indices on the footprint's grid, means over its
     singularity-free nodes; the note says why a workspace is empty and whether an idle DOF is
-    locked."""
+    locked.
+
+    Parameters
+    ----------
+    mech : planar2t.mechanism.Mechanism
+        A dimensioned mechanism (:func:`dimension`).
+    group : str
+        Its group, kept in the row.
+    footprint : Footprint, optional
+        The shared dimensions (its grid and area); the prototype's by default.
+    step : float, optional
+        Grid step (mm).
+
+    Returns
+    -------
+    FamilyRow
+        The mechanism's indices and note.
+
+    Examples
+    --------
+    >>> from planar2t import family
+    >>> row = family.analyse(family.dimension("PPa-PPa"), "fig3", step=5.0)
+    >>> row.name, row.indices.poses, row.note
+    ('PPa-PPa', 50, '')
+    """
     fp = footprint or Footprint()
     gi = global_indices(mech, fp.grid(step), min_margin=SINGULARITY_MARGIN)
     note = "" if gi.poses else f"no workspace under this dimensioning ({_why_empty(mech, fp)})"
@@ -260,7 +438,29 @@ def compare(
     step: float = 1.0,
 ) -> list[FamilyRow]:
     """Dimensions and analyses each mechanism on a ``step`` grid over its reach; a mechanism
-    the engine cannot take, or one without workspace, is kept with the reason in ``note``."""
+    the engine cannot take, or one without workspace, is kept with the reason in ``note``.
+
+    Parameters
+    ----------
+    mechanisms : sequence of planar2t.synthesis.Mechanism
+        Results of the synthesis, e.g. :func:`topologies`.
+    footprint : Footprint, optional
+        The shared dimensions; the prototype's by default.
+    step : float, optional
+        Grid step (mm).
+
+    Returns
+    -------
+    list of FamilyRow
+        One per mechanism, in order.
+
+    Examples
+    --------
+    >>> from planar2t import family
+    >>> rows = family.compare(family.topologies("fig3")[:2], step=5.0)
+    >>> [(r.name, r.indices.poses) for r in rows]
+    [('PP-PP', 156), ('PP-PaPa', 379)]
+    """
     fp = footprint or Footprint()
     rows = []
     for sm in mechanisms:
