@@ -43,7 +43,15 @@ MAX_CANDIDATES = 20000
 
 @dataclass(frozen=True)
 class Exclusion:
-    """A candidate mechanism that is not a solution, and why."""
+    """A candidate mechanism that is not a solution, and why.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import synthesize
+    >>> e = synthesize().excluded[0]
+    >>> e.name, e.dof, e.reason.startswith("the platform has 1 DOF")
+    ('PP-RR', 1, True)
+    """
 
     name: str
     limbs: tuple[str, ...]
@@ -54,7 +62,18 @@ class Exclusion:
 
 @dataclass(frozen=True)
 class Synthesis:
-    """The result of a type synthesis run."""
+    """The result of a type synthesis run (:func:`synthesize`).
+
+    Holds the pattern and the run's settings, the qualification of each joint type, every
+    joint combination as a :class:`Limb`, the accepted mechanisms and the excluded candidates.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import synthesize
+    >>> s = synthesize()
+    >>> {g: len(ms) for g, ms in s.groups.items()}, len(s.limbs_of("qualified"))
+    ({'fig3': 6, 'fig5': 10, 'table1': 12, 'table2': 42}, 7)
+    """
 
     pattern: MotionPattern
     alphabet: tuple[str, ...]
@@ -101,7 +120,25 @@ class Synthesis:
 
 def mechanism_record(m: Mechanism) -> dict[str, Any]:
     """A mechanism as plain data: name, group, limbs, platform_twist, dof, loop_mobility, idle_dof
-    and the terms behind them."""
+    and the terms behind them.
+
+    Parameters
+    ----------
+    m : Mechanism
+        An accepted mechanism.
+
+    Returns
+    -------
+    dict of str to Any
+        JSON-ready values (the ``--json`` output of ``planar2t synthesis``).
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import mechanism_record, synthesize
+    >>> r = mechanism_record(synthesize().mechanism("PPa-PPa"))
+    >>> r["limbs"], r["dof"], r["loop_mobility"], r["idle_dof"]
+    (['PPa', 'PPa'], 2, 2, 0)
+    """
     return {
         "name": m.name,
         "group": m.group,

@@ -50,7 +50,25 @@ def _pa_twist(rng: np.random.Generator) -> NDArray[np.float64]:
 
 @dataclass(frozen=True)
 class JointType:
-    """A one-DOF joint type of the alphabet."""
+    """A one-DOF joint type of the alphabet.
+
+    Parameters
+    ----------
+    letter : str
+        Its letter in limb names: ``"P"``, ``"R"`` or ``"Pa"``.
+    name : str
+        Its name (``"prismatic"``, ...).
+    description : str
+        Its twist in words.
+    fixed_direction : bool
+        True for a joint with a fixed direction whose parallelism Sec. II rules out (P).
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import JOINTS
+    >>> JOINTS["Pa"].name, JOINTS["P"].fixed_direction
+    ('parallelogram', True)
+    """
 
     letter: str
     name: str
@@ -78,8 +96,30 @@ JOINTS: dict[str, JointType] = {
 
 
 def parse_alphabet(alphabet: str | Sequence[str]) -> tuple[str, ...]:
-    """Joint letters from ``"P,R,Pa"`` or a sequence; unknown or repeated letters raise ValueError
-    naming ``alphabet``. The order given is the naming and ordering order of limbs."""
+    """Joint letters from ``"P,R,Pa"`` or a sequence; the order given is the naming and ordering
+    order of limbs.
+
+    Parameters
+    ----------
+    alphabet : str or sequence of str
+        Comma-separated letters of :data:`JOINTS`, or a sequence of them.
+
+    Returns
+    -------
+    tuple of str
+        The letters in the order given.
+
+    Raises
+    ------
+    ValueError
+        An unknown or repeated letter, naming ``alphabet``.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import parse_alphabet
+    >>> parse_alphabet("P, R, Pa"), parse_alphabet(["Pa", "P"])
+    (('P', 'R', 'Pa'), ('Pa', 'P'))
+    """
     letters = (
         [t.strip() for t in alphabet.split(",")] if isinstance(alphabet, str) else list(alphabet)
     )
@@ -129,7 +169,27 @@ CANONICAL_WRENCHES: dict[str, NDArray[np.float64]] = {
 @dataclass(frozen=True)
 class JointQualification:
     """The result of eqs. 5–7 for one joint type: does every constraint wrench of the platform do
-    zero virtual work on the joint's twist, at every sampled configuration?"""
+    zero virtual work on the joint's twist, at every sampled configuration?
+
+    Parameters
+    ----------
+    letter : str
+        The joint type.
+    qualified : bool
+        Whether it passes.
+    max_virtual_power : float
+        max |$_joint ∘ $_wrench| over samples and the wrench basis (relative to unit screws).
+    violated : tuple of str
+        Canonical constraints of the system that the joint violates.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t.synthesis import MotionPattern, qualify_joint
+    >>> q = qualify_joint("R", MotionPattern.parse("Tx,Ty").wrenches, np.random.default_rng(0), 5)
+    >>> q.qualified, q.violated
+    (False, ('couple about Z',))
+    """
 
     letter: str
     qualified: bool
@@ -144,7 +204,34 @@ def qualify_joint(
 ) -> JointQualification:
     """Eqs. 5–7: the joint qualifies when ``$_joint ∘ $_w ≡ 0`` for every constraint wrench
     ``$_w`` of the platform, at every one of ``samples`` generic placements. Zero is judged
-    relative to the screws' sizes: ``|a ∘ b| ≤ tol · |a| · |b|``."""
+    relative to the screws' sizes: ``|a ∘ b| ≤ tol · |a| · |b|``.
+
+    Parameters
+    ----------
+    letter : str
+        A joint letter of :data:`JOINTS`.
+    wrenches : ndarray, shape (k, 6)
+        The platform's constraint wrench system (eq. 3), rows [f; m].
+    rng : numpy.random.Generator
+        Source of the generic placements.
+    samples : int
+        Number of placements tried.
+
+    Returns
+    -------
+    JointQualification
+        Whether it qualifies, the largest virtual power and the constraints it violates.
+
+    Examples
+    --------
+    For the 2T pattern a parallelogram qualifies, a revolute joint does not:
+
+    >>> import numpy as np
+    >>> from planar2t.synthesis import MotionPattern, qualify_joint
+    >>> w = MotionPattern.parse("Tx,Ty").wrenches
+    >>> [qualify_joint(j, w, np.random.default_rng(0), 5).qualified for j in ("P", "R", "Pa")]
+    [True, False, True]
+    """
     twists = np.array([JOINTS[letter].twist(rng) for _ in range(samples)])
     scale = np.linalg.norm(twists, axis=1)[:, None] * np.linalg.norm(wrenches, axis=1)[None, :]
     power = np.abs(screw.reciprocal_products(twists, wrenches))

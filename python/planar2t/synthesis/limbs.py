@@ -40,7 +40,26 @@ def motion_type(labels: Sequence[str]) -> tuple[str, ...]:
 
 
 def limb_name(joints: Sequence[str], alphabet: Sequence[str]) -> str:
-    """The paper's name of a joint combination: single joints first, then repeated ones."""
+    """The paper's name of a joint combination: single joints first, then repeated ones.
+
+    Parameters
+    ----------
+    joints : sequence of str
+        The joint letters, in any order.
+    alphabet : sequence of str
+        The alphabet, whose order breaks ties.
+
+    Returns
+    -------
+    str
+        The limb's name.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import limb_name
+    >>> limb_name(("P", "P", "Pa"), ["P", "R", "Pa"]), limb_name(("Pa", "P"), ["P", "R", "Pa"])
+    ('PaPP', 'PPa')
+    """
     counts = Counter(joints)
     order = sorted(counts, key=lambda j: (counts[j], alphabet.index(j)))
     return "".join(j * counts[j] for j in order)
@@ -57,14 +76,45 @@ def joint_combinations(
     alphabet: Sequence[str], n_joints: int
 ) -> list[tuple[str, ...]]:
     """Every multiset of ``n_joints`` joints from ``alphabet`` (Sec. II: combinations, not
-    permutations), in the paper's order."""
+    permutations), in the paper's order.
+
+    Parameters
+    ----------
+    alphabet : sequence of str
+        The joint letters.
+    n_joints : int
+        Joints per limb.
+
+    Returns
+    -------
+    list of tuple of str
+        The combinations, in the paper's listing order.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import joint_combinations
+    >>> joint_combinations(["P", "R", "Pa"], 2)
+    [('P', 'P'), ('R', 'R'), ('Pa', 'Pa'), ('P', 'R'), ('P', 'Pa'), ('R', 'Pa')]
+    """
     combos = combinations_with_replacement(alphabet, n_joints)
     return sorted(combos, key=lambda c: limb_order_key(c, alphabet))
 
 
 @dataclass(frozen=True)
 class Limb:
-    """One limb: its joints, its systems at a generic configuration and its class."""
+    """One limb: its joints, its systems at a generic configuration and its class.
+
+    ``kind`` is ``"qualified"`` (all its joints pass eqs. 5–7), ``"supporting"`` or
+    ``"rejected"``; ``twists`` (dof, 6) and ``wrenches`` (wrench_dim, 6) are orthonormal bases
+    of the limb's twist system and its reciprocal at one generic configuration, rows [s; s0].
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import synthesize
+    >>> limb = next(lb for lb in synthesize().limbs if lb.name == "PPa")
+    >>> limb.kind, limb.dof, limb.motion, limb.wrench_dim
+    ('qualified', 2, ('Tx', 'Ty'), 4)
+    """
 
     name: str
     joints: tuple[str, ...]

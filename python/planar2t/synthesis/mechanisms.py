@@ -30,7 +30,14 @@ from .motion import MotionPattern
 
 @dataclass(frozen=True)
 class Mobility:
-    """The terms of the modified Grübler–Kutzbach formula and the numerical mobility."""
+    """The terms of the modified Grübler–Kutzbach formula and the numerical mobility.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import synthesize
+    >>> synthesize().mechanism("PPa-PPa").mobility
+    Mobility(common_constraints=4, order=2, links=4, joints=4, redundant=0, formula=2, numeric=2)
+    """
 
     #: Common constraints λ.
     common_constraints: int
@@ -50,7 +57,17 @@ class Mobility:
 
 @dataclass(frozen=True)
 class Mechanism:
-    """A parallel mechanism with predefined base and platform, at generic configurations."""
+    """A parallel mechanism with predefined base and platform, at generic configurations.
+
+    ``twists`` (DOF, 6) is the platform's twist system at one sampled configuration.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import synthesize
+    >>> m = synthesize().mechanism("PPa-PPa")
+    >>> m.group, m.limb_names, m.platform_twist, m.dof, m.idle_dof
+    ('fig3', ('PPa', 'PPa'), ('Tx', 'Ty'), 2, 0)
+    """
 
     name: str
     group: str
@@ -128,7 +145,33 @@ def analyse_mechanism(
     limbs: Sequence[Limb], group: str, rng: np.random.Generator, samples: int
 ) -> Mechanism:
     """The platform twist and wrench systems, DOF, motion type and mobility of limbs joining one
-    base to one platform, at ``samples`` generic configurations (each limb placed anew)."""
+    base to one platform, at ``samples`` generic configurations (each limb placed anew).
+
+    Parameters
+    ----------
+    limbs : sequence of Limb
+        The limbs, as :func:`synthesize` classifies them.
+    group : str
+        The group to record.
+    rng : numpy.random.Generator
+        Source of the generic configurations.
+    samples : int
+        Configurations tried; ``stable`` says whether they agreed.
+
+    Returns
+    -------
+    Mechanism
+        Platform twist (eq. 2) and wrench (eq. 1) systems, DOF and mobility.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t.synthesis import analyse_mechanism, synthesize
+    >>> ppa = next(lb for lb in synthesize().limbs if lb.name == "PPa")
+    >>> m = analyse_mechanism([ppa, ppa], "fig3", np.random.default_rng(0), 3)
+    >>> m.name, m.platform_twist, m.loop_mobility
+    ('PPa-PPa', ('Tx', 'Ty'), 2)
+    """
     runs = [_sample(limbs, rng) for _ in range(samples)]
     first = runs[0]
     return Mechanism(

@@ -35,7 +35,18 @@ MOTIONS: dict[str, NDArray[np.float64]] = {
 
 @dataclass(frozen=True)
 class MotionPattern:
-    """A platform motion pattern: labels, twist system (eq. 2), constraint wrenches (eq. 3)."""
+    """A platform motion pattern: labels, twist system (eq. 2), constraint wrenches (eq. 3).
+
+    Build one with :meth:`parse`; ``twists`` (dof, 6) and ``wrenches`` (6 − dof, 6) are
+    orthonormal bases, rows [s; s0].
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import MotionPattern
+    >>> p = MotionPattern.parse("Ty, Tx")
+    >>> p.name, p.dof, p.constraint_description
+    ('{Tx, Ty}', 2, '3 couples + 1 force along Z')
+    """
 
     labels: tuple[str, ...]
     twists: NDArray[np.float64] = field(repr=False, compare=False)

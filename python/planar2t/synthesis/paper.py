@@ -73,7 +73,14 @@ def mechanism_key(name: str) -> tuple[tuple[tuple[str, int], ...], ...]:
 
 @dataclass(frozen=True)
 class Difference:
-    """One comparison item: what the paper prints, what is computed, and whether they agree."""
+    """One comparison item: what the paper prints, what is computed, and whether they agree.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import compare_with_paper, synthesize
+    >>> compare_with_paper(synthesize())[0]
+    Difference(item='Fig. 2 limbs', printed='PP, PaPa, PPa', computed='PP, PaPa, PPa', agrees=True, note='')
+    """
 
     item: str
     printed: str
@@ -124,7 +131,27 @@ def compare_with_paper(s: Synthesis) -> list[Difference]:
     tables: limbs of Figs. 2, 4, 6, the contents of Fig. 3 (f), Table 1, Table 2, the mobility of
     Fig. 3 and the claim of "additional rotational movement" for Table 2 (ERRATA 10–11).
 
-    Raises ValueError for a synthesis of another pattern or number of limbs."""
+    Parameters
+    ----------
+    s : Synthesis
+        A synthesis of the {Tx, Ty} pattern with two limbs.
+
+    Returns
+    -------
+    list of Difference
+        One item per list or table, with a note where they differ.
+
+    Raises
+    ------
+    ValueError
+        A synthesis of another pattern or number of limbs.
+
+    Examples
+    --------
+    >>> from planar2t.synthesis import compare_with_paper, synthesize
+    >>> [d.item for d in compare_with_paper(synthesize()) if not d.agrees]  # ERRATA 10–11
+    ['Table 2', 'Table 2 platform motion']
+    """
     if s.pattern.labels != ("Tx", "Ty") or s.n_limbs != 2:
         raise ValueError(
             f"pattern = {s.pattern.name}, n_limbs = {s.n_limbs}: the paper's tables are for "
