@@ -44,9 +44,6 @@ PENDING_MODULES = {
 # Modules of this change whose docstrings are still being written (emptied as they land).
 NOT_YET_WRITTEN = {
     "planar2t.optimise", "planar2t.pose_drawing", "planar2t.paper_figures",
-    "planar2t.dynamixel.bus", "planar2t.dynamixel.control_table", "planar2t.dynamixel.emulator",
-    "planar2t.dynamixel.errors", "planar2t.dynamixel.faults", "planar2t.dynamixel.protocol",
-    "planar2t.dynamixel.servo", "planar2t.dynamixel.stream", "planar2t.dynamixel.virtual_servo",
 }
 
 # Names whose docstring cannot follow the pattern; each says why.

@@ -67,7 +67,15 @@ class LatencyWarning(UserWarning):
 
 @dataclass(frozen=True)
 class PingInfo:
-    """A servo's answer to Ping: ID, model number (311 = MX-64(2.0)) and firmware version."""
+    """A servo's answer to Ping: ID, model number (311 = MX-64(2.0)) and firmware version.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, InProcessPort
+    >>> with Bus(InProcessPort(Emulator.with_servos([7])), 57600) as bus:
+    ...     bus.ping(7)
+    PingInfo(servo_id=7, model_number=311, firmware=42)
+    """
 
     servo_id: int
     model_number: int
@@ -82,6 +90,14 @@ class GroupRead:
     its data is valid, and its ID is in ``alerts``). ``missing``: servos that never answered.
     ``errors``: servos that answered with an error number (:class:`StatusError`).
     ``attempts``: packets sent (1 when every servo answered the first one).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, InProcessPort
+    >>> with Bus(InProcessPort(Emulator.with_servos([1, 2])), 57600) as bus:
+    ...     r = bus.sync_read([1, 2], 132, 4)  # Present Position (132), 4 bytes
+    >>> {i: int.from_bytes(b, "little") for i, b in r.data.items()}, r.missing, r.attempts
+    ({1: 0, 2: 0}, (), 1)
     """
 
     data: dict[int, bytes]
@@ -164,6 +180,16 @@ class Bus:
     date, and an ID not in it is taken to be at the factory level 2. Under level 1 no status is
     awaited for writes (and nothing is repeated: there is no reply to tell a loss); under level
     0 reads are refused at once instead of timing out.
+
+    Examples
+    --------
+    On the emulator, in process (on hardware: ``Bus("/dev/ttyUSB0", 57600)``):
+
+    >>> from planar2t.dynamixel import Bus, Emulator, InProcessPort
+    >>> emu = Emulator.with_servos([1, 2])
+    >>> with Bus(InProcessPort(emu), 57600) as bus:
+    ...     bus.ping(1), bus.read(1, 11, 1)[0]  # Operating Mode (11): 3, position control
+    (PingInfo(servo_id=1, model_number=311, firmware=42), 3)
     """
 
     def __init__(self, port: str | Any, baud: int = 57600, *, retries: int = 2,

@@ -16,14 +16,28 @@ from typing import Any
 
 
 class Access(enum.Enum):
-    """Who may touch an item over the bus."""
+    """Who may touch an item over the bus.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import MX64_2, Access
+    >>> MX64_2["present_position"].access is Access.R
+    True
+    """
 
     R = "R"
     RW = "RW"
 
 
 class Area(enum.Enum):
-    """EEPROM items survive power-off and are writable only while Torque Enable is 0."""
+    """EEPROM items survive power-off and are writable only while Torque Enable is 0.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import MX64_2, Area
+    >>> MX64_2["operating_mode"].area, MX64_2["goal_position"].area
+    (<Area.EEPROM: 'EEPROM'>, <Area.RAM: 'RAM'>)
+    """
 
     EEPROM = "EEPROM"
     RAM = "RAM"
@@ -35,6 +49,13 @@ class Field:
 
     ``scale`` converts raw to physical: physical = raw × scale, in ``unit``. ``low``/``high`` are
     the raw range the servo accepts on write (``None`` where the limit is another item's value).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import MX64_2
+    >>> f = MX64_2["goal_position"]
+    >>> f.address, f.size, f.signed, f.unit, f.scale * 4096  # 4096 pulses per revolution
+    (116, 4, True, 'rev', 1.0)
     """
 
     name: str
@@ -85,7 +106,28 @@ class Field:
 
 @dataclass(frozen=True)
 class ControlTable:
-    """All fields of one model, looked up by name."""
+    """All fields of one model, looked up by name.
+
+    Parameters
+    ----------
+    model_number : int
+        As reported by Ping (311 = MX-64(2.0)).
+    model_name : str
+        The model's name.
+    fields : mapping of str to Field
+        The items by name.
+    fast_read : bool, optional
+        Whether the model answers Fast Sync/Bulk Read.
+    no_load_rpm : float, optional
+        The motor's no-load speed (rpm).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import table_for
+    >>> t = table_for(311)
+    >>> t.model_name, t["goal_position"].address, t["goal_position"].size
+    ('MX-64(2.0)', 116, 4)
+    """
 
     model_number: int
     model_name: str
@@ -269,12 +311,54 @@ _REGISTRY: dict[int, ControlTable] = {
 
 
 def register(table: ControlTable) -> None:
-    """Add (or replace) the table of a model number."""
+    """Add (or replace) the table of a model number.
+
+    Parameters
+    ----------
+    table : ControlTable
+        The table; its ``model_number`` is the key.
+
+    Returns
+    -------
+    None
+        :func:`table_for` returns the table from now on.
+
+    Examples
+    --------
+    Registering a table again replaces it (here with itself, so that nothing changes):
+
+    >>> from planar2t.dynamixel import MX64_2, register, table_for
+    >>> register(MX64_2)
+    >>> table_for(311) is MX64_2
+    True
+    """
     _REGISTRY[table.model_number] = table
 
 
 def table_for(model_number: int) -> ControlTable:
-    """The control table of a model number (as reported by Ping); ``KeyError`` if unknown."""
+    """The control table of a model number (as reported by Ping).
+
+    Parameters
+    ----------
+    model_number : int
+        E.g. 311 for the MX-64(2.0).
+
+    Returns
+    -------
+    ControlTable
+        The registered table.
+
+    Raises
+    ------
+    KeyError
+        An unknown model number; the message lists the known ones.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import table_for
+    >>> table_for(1020).model_name
+    'XM430-W350'
+    """
     try:
         return _REGISTRY[model_number]
     except KeyError:
@@ -284,5 +368,17 @@ def table_for(model_number: int) -> ControlTable:
 
 
 def known_models() -> dict[int, str]:
-    """Model number → model name of every registered table."""
+    """Model number → model name of every registered table.
+
+    Returns
+    -------
+    dict of int to str
+        One entry per table :func:`register` has added (the built-in ones included).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import known_models
+    >>> known_models()[311], known_models()[1020]
+    ('MX-64(2.0)', 'XM430-W350')
+    """
     return {k: t.model_name for k, t in _REGISTRY.items()}

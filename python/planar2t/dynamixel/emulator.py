@@ -49,7 +49,16 @@ class Reply(NamedTuple):
 
 
 class ManualClock:
-    """A clock for tests: time stands still until :meth:`advance` (seconds)."""
+    """A clock for tests: time stands still until :meth:`advance` (seconds).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import ManualClock
+    >>> clock = ManualClock()
+    >>> clock.advance(0.25)
+    >>> clock()
+    0.25
+    """
 
     def __init__(self, start: float = 0.0) -> None:
         self.now = start
@@ -75,6 +84,16 @@ class Emulator:
     ``echo``: send every instruction back before its replies, as adapters without automatic
     direction control do. ``keep_requests``: how many received instruction packets
     :attr:`requests` keeps (the newest), so that a long-running server does not grow forever.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, Fault, InProcessPort
+    >>> emu = Emulator.with_servos([1], faults=[Fault("drop", at=[0])])  # lose the first reply
+    >>> with Bus(InProcessPort(emu), 57600, retries=2) as bus:
+    ...     bus.ping(1).model_number
+    311
+    >>> emu.faults.log  # (reply number, servo ID, fault)
+    [(0, 1, 'drop')]
     """
 
     def __init__(self, servos: Iterable[VirtualServo] = (), *, wire_timing: bool = False,
@@ -336,6 +355,13 @@ class InProcessPort:
 
     Replies become readable after their delay (real time). Reads block on a condition variable
     until enough bytes are due or the timeout passes; nothing spins.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, InProcessPort
+    >>> with Bus(InProcessPort(Emulator.with_servos([1, 2])), 57600) as bus:
+    ...     [info.servo_id for info in bus.scan(0.5, expected=2)]
+    [1, 2]
     """
 
     def __init__(self, emulator: Emulator, baudrate: int = 57600) -> None:
@@ -449,6 +475,13 @@ class PtyServer:
     The slave side is put in raw mode at once and kept open here, so that clients may close and
     reopen it (the official SDK does so in ``setBaudRate``) without the master seeing EIO. The
     client's baud setting is read back from the terminal so that baud mismatches can be emulated.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator
+    >>> with Emulator.with_servos([1, 2]).serve_pty() as server, Bus(server.path, 57600) as bus:
+    ...     server.path.startswith("/dev/"), bus.ping(2).servo_id
+    (True, 2)
     """
 
     def __init__(self, emulator: Emulator) -> None:

@@ -42,12 +42,46 @@ NO_STATUS_CAUSES = (
 
 
 def error_name(number: int) -> str:
-    """Name of a status error number (bits 0–6 of the error byte)."""
+    """Name of a status error number (bits 0–6 of the error byte).
+
+    Parameters
+    ----------
+    number : int
+        The error number of a status packet.
+
+    Returns
+    -------
+    str
+        Its name in the protocol's table, or ``"Unknown Error N"``.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import error_name
+    >>> error_name(7), error_name(99)
+    ('Access Error', 'Unknown Error 99')
+    """
     return ERROR_NAMES.get(number, f"Unknown Error {number}")
 
 
 def decode_hardware_error(value: int) -> tuple[str, ...]:
-    """Names of the bits set in a Hardware Error Status (70) value."""
+    """Names of the bits set in a Hardware Error Status (70) value.
+
+    Parameters
+    ----------
+    value : int
+        The register's value (one byte).
+
+    Returns
+    -------
+    tuple of str
+        The named bits in bit order, then ``"bit k"`` for any bit the table does not name.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import decode_hardware_error
+    >>> decode_hardware_error(0x24)
+    ('Overheating Error', 'Overload Error')
+    """
     return tuple(name for bit, name in HARDWARE_ERROR_BITS.items() if value & (1 << bit)) + tuple(
         f"bit {bit}" for bit in range(8) if value & (1 << bit) and bit not in HARDWARE_ERROR_BITS
     )

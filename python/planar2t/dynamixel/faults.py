@@ -24,6 +24,17 @@ class Fault:
     ``"alert"`` (the servo latches an overload hardware error before replying), ``"disconnect"``
     (the port goes dead). ``servo_id`` restricts it to one servo's replies. ``garbage``: the
     bytes a ``"garbage"`` fault inserts (random when ``None``).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, Fault, InProcessPort, NoStatusError
+    >>> emu = Emulator.with_servos([1], faults=[Fault("drop", at=[0, 1])])
+    >>> with Bus(InProcessPort(emu), 57600, retries=0) as bus:
+    ...     try:
+    ...         bus.ping(1)
+    ...     except NoStatusError as e:
+    ...         print(e.attempts)
+    1
     """
 
     kind: str
@@ -44,7 +55,15 @@ class Fault:
 
 @dataclass
 class FaultInjector:
-    """Decides, reply by reply, which faults fire; keeps a log of what it did."""
+    """Decides, reply by reply, which faults fire; keeps a log of what it did.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Fault, FaultInjector
+    >>> faults = FaultInjector([Fault("corrupt", at=[1])])
+    >>> [[f.kind for f in faults.decide(1)] for _ in range(3)]  # replies 0, 1, 2
+    [[], ['corrupt'], []]
+    """
 
     faults: list[Fault] = field(default_factory=list)
     seed: int = 0

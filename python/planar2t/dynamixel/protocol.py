@@ -26,7 +26,14 @@ CLEAR_MULTI_TURN = b"\x01\x44\x58\x4c\x22"
 
 
 class Instruction(enum.IntEnum):
-    """Instruction codes of Protocol 2.0."""
+    """Instruction codes of Protocol 2.0.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Instruction
+    >>> Instruction.PING.value, Instruction.SYNC_WRITE.value
+    (1, 131)
+    """
 
     PING = 0x01
     READ = 0x02
@@ -61,7 +68,30 @@ _CRC_TABLE = _crc_table()
 
 
 def crc16(data: bytes | bytearray | memoryview, crc: int = 0) -> int:
-    """CRC-16 of Protocol 2.0 (poly 0x8005, init 0); pass ``crc`` to continue a running CRC."""
+    """CRC-16 of Protocol 2.0 (poly 0x8005, init 0); pass ``crc`` to continue a running CRC.
+
+    Parameters
+    ----------
+    data : bytes-like
+        The bytes to add.
+    crc : int, optional
+        The CRC of the bytes before ``data``.
+
+    Returns
+    -------
+    int
+        The CRC (0–0xFFFF), sent low byte first at the end of a packet.
+
+    Examples
+    --------
+    The Ping of ID 1 of the protocol's manual ends in 19 4E:
+
+    >>> from planar2t.dynamixel import crc16
+    >>> hex(crc16(bytes.fromhex("FFFFFD0001030001")))
+    '0x4e19'
+    >>> hex(crc16(bytes.fromhex("0001030001"), crc16(bytes.fromhex("FFFFFD"))))
+    '0x4e19'
+    """
     table = _CRC_TABLE
     for b in data:
         crc = ((crc << 8) & 0xFFFF) ^ table[((crc >> 8) ^ b) & 0xFF]
@@ -249,7 +279,14 @@ def bulk_write(requests: Sequence[tuple[int, int, bytes]]) -> bytes:
 
 @dataclass(frozen=True)
 class Packet:
-    """A CRC-checked frame. ``params`` are unstuffed; ``raw`` is the frame as received."""
+    """A CRC-checked frame. ``params`` are unstuffed; ``raw`` is the frame as received.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import protocol
+    >>> protocol.parse_packet(protocol.ping(1))
+    Packet(servo_id=1, instruction=1, params=b'', raw=b'\\xff\\xff\\xfd\\x00\\x01\\x03\\x00\\x01\\x19N')
+    """
 
     servo_id: int
     instruction: int
@@ -259,7 +296,14 @@ class Packet:
 
 @dataclass(frozen=True)
 class Status:
-    """A decoded status packet: ``error`` is the error number (bits 0–6), ``alert`` bit 7."""
+    """A decoded status packet: ``error`` is the error number (bits 0–6), ``alert`` bit 7.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import protocol
+    >>> protocol.parse_status(protocol.build_status(1, 0, bytes([55, 1, 42])))
+    Status(servo_id=1, error=0, alert=False, params=b'7\\x01*')
+    """
 
     servo_id: int
     error: int

@@ -23,6 +23,14 @@ class Servo:
     turn) and becomes True again after anything that resets the count: :meth:`reboot`,
     :meth:`factory_reset`, :meth:`clear_multi_turn`, an operating-mode change, or a power cycle
     noticed by :meth:`check_reboot`. :meth:`mark_homed` clears it once the caller has homed.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, InProcessPort, Servo
+    >>> with Bus(InProcessPort(Emulator.with_servos([2])), 57600) as bus:
+    ...     servo = Servo(bus, 2)
+    ...     servo.table.model_name, servo.operating_mode, servo.needs_homing
+    ('MX-64(2.0)', 3, True)
     """
 
     def __init__(self, bus: Bus, servo_id: int, table: ControlTable | None = None) -> None:

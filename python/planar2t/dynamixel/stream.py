@@ -44,6 +44,16 @@ class StreamParser:
     The work done is proportional to the bytes fed, however they are split: a header claiming a
     long frame is judged once, when its last byte arrives, not on every read before that.
     ``bulk_from`` (headers in one read from which NumPy judges them) changes only the speed.
+
+    Examples
+    --------
+    A status packet split over two reads, after two bytes of noise:
+
+    >>> from planar2t.dynamixel import StreamParser, protocol
+    >>> frame = protocol.build_status(1, 0, bytes([3]))
+    >>> parser = StreamParser()
+    >>> parser.feed(b"\\x00\\x13" + frame[:5]), len(parser.feed(frame[5:]))
+    ([], 1)
     """
 
     def __init__(self, max_packet: int = MAX_PACKET, *, bulk_from: int = BULK_FROM) -> None:

@@ -68,7 +68,19 @@ class WatchdogTrip:
 
 @dataclass(frozen=True)
 class GoalRecord:
-    """One Goal Position the servo received: clock time (s), raw value, whether it was accepted."""
+    """One Goal Position the servo received: clock time (s), raw value, whether it was accepted.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, InProcessPort, Servo
+    >>> emu = Emulator.with_servos([1])
+    >>> with Bus(InProcessPort(emu), 57600) as bus:
+    ...     servo = Servo(bus, 1)
+    ...     servo.torque_enabled = True
+    ...     servo.write("goal_position", 2048)
+    >>> [(g.value, g.accepted) for g in emu.servo(1).goal_log]
+    [(2048, True)]
+    """
 
     time: float
     value: int
@@ -88,6 +100,13 @@ class VirtualServo:
     ``lag_s`` (time constant of the position loop, s); ``stall_current`` (Present Current raw
     units per pulse of following error); ``fast_read`` (accept Fast Sync/Bulk Read; defaults to
     the table's ``fast_read``).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import XM430_W350, VirtualServo
+    >>> vs = VirtualServo(3, table=XM430_W350, initial_position=1000)
+    >>> vs.get("model_number"), vs.present_position, vs.get("operating_mode")
+    (1020, 1000, 3)
     """
 
     def __init__(self, servo_id: int = 1, *, table: ControlTable = MX64_2,
