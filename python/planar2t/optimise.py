@@ -46,7 +46,32 @@ STEP = 5.0
 
 
 def variables(name: str) -> list[tuple[str, float, float]]:
-    """The design variables of a topology: (name, low, high), mm or rad."""
+    """The design variables of a topology: (name, low, high), mm or rad.
+
+    Parameters
+    ----------
+    name : str
+        A two-limb topology, e.g. ``"PPa-PPa"``.
+
+    Returns
+    -------
+    list of tuple of (str, float, float)
+        ``rod_A``, ``rod_B``, ``half_bar`` (mm) and, with passive slider guides,
+        ``guide_angle`` (rad).
+
+    Raises
+    ------
+    ValueError
+        A limb not written in P, R and Pa.
+
+    Examples
+    --------
+    >>> from planar2t.optimise import variables
+    >>> variables("PPa-PPa")
+    [('rod_A', 60.0, 140.0), ('rod_B', 60.0, 140.0), ('half_bar', 10.0, 35.0)]
+    >>> variables("PaPP-PPa")[-1][0]
+    'guide_angle'
+    """
     out = [("rod_A", 60.0, 140.0), ("rod_B", 60.0, 140.0), ("half_bar", 10.0, 35.0)]
     limbs = name.split("-")
     if any(limb_joints(lb)[1:].count("P") for lb in limbs):
@@ -55,7 +80,32 @@ def variables(name: str) -> list[tuple[str, float, float]]:
 
 
 def footprint_of(values: Mapping[str, float], base: Footprint | None = None) -> Footprint:
-    """The footprint of a candidate: ``base`` (the prototype's) with its variables' values."""
+    """The footprint of a candidate: ``base`` (the prototype's) with its variables' values.
+
+    Parameters
+    ----------
+    values : mapping of str to float
+        Values of :func:`variables` (mm, rad); the ones left out keep ``base``'s.
+    base : Footprint, optional
+        The footprint to start from; its rail is always kept.
+
+    Returns
+    -------
+    Footprint
+        The candidate's footprint.
+
+    Raises
+    ------
+    ValueError
+        Values the :class:`~planar2t.family.Footprint` refuses.
+
+    Examples
+    --------
+    >>> from planar2t.optimise import footprint_of
+    >>> fp = footprint_of({"rod_A": 120.0})
+    >>> fp.rail, fp.rod, fp.half_bar
+    (195.0, 120.0, 22.5)
+    """
     b = base or Footprint()
     return Footprint(
         rail=b.rail,
@@ -68,7 +118,29 @@ def footprint_of(values: Mapping[str, float], base: Footprint | None = None) -> 
 
 
 def evaluate(task: tuple[str, Mapping[str, float], tuple[int, int], float, Footprint]) -> dict[str, float]:
-    """The objectives of one candidate (a module-level function, so that executors pickle it)."""
+    """The objectives of one candidate (a module-level function, so that executors pickle it).
+
+    Parameters
+    ----------
+    task : tuple
+        ``(name, values, branches, step, base)``: the topology, its variables' values (mm,
+        rad), the working branches, the grid step (mm) and the base footprint.
+
+    Returns
+    -------
+    dict of str to float
+        The :data:`OBJECTIVES` (``area_mm2`` mm², ``mean_LCI``, ``GEC_max``; inf when
+        infeasible) and ``conditioned``, the singularity-free nodes.
+
+    Examples
+    --------
+    >>> from planar2t.family import Footprint
+    >>> from planar2t.optimise import evaluate
+    >>> task = ("PPa-PPa", {"rod_A": 100.0, "rod_B": 100.0, "half_bar": 22.5}, (1, -1), 5.0,
+    ...         Footprint())
+    >>> {k: round(v, 4) for k, v in evaluate(task).items()}
+    {'area_mm2': 1250.0, 'mean_LCI': 2.6636, 'GEC_max': 3.0043, 'conditioned': 50.0}
+    """
     name, values, branches, step, base = task
     fp = footprint_of(values, base)
     m = dimension(name, fp, branches=branches)
@@ -127,7 +199,19 @@ class _Cache:
 
 @dataclass(frozen=True)
 class Front:
-    """The non-dominated candidates of one topology's optimisation."""
+    """The non-dominated candidates of one topology's optimisation (:func:`optimise`).
+
+    ``X`` (n, d) holds the candidates' variables (mm, rad) in the order of ``variables``,
+    ``F`` (n, 3) their objectives in :data:`OBJECTIVES` order (area in mm², as maximised);
+    ``evaluations`` counts the candidates evaluated, ``branches`` the working branches.
+
+    Examples
+    --------
+    >>> from planar2t.optimise import optimise
+    >>> front = optimise("PPa-PPa", population=4, generations=1)
+    >>> front.variables, front.F.shape[1], front.evaluations, front.branches
+    (('rod_A', 'rod_B', 'half_bar'), 3, 4, (1, -1))
+    """
 
     name: str
     variables: tuple[str, ...]
@@ -150,7 +234,24 @@ def _minimised(objectives: Mapping[str, float]) -> list[float]:
 
 
 def dominates(a: Sequence[float], b: Sequence[float]) -> bool:
-    """True when objective vector ``a`` (in :data:`OBJECTIVES` order and senses) dominates ``b``."""
+    """True when objective vector ``a`` (in :data:`OBJECTIVES` order and senses) dominates ``b``.
+
+    Parameters
+    ----------
+    a, b : sequence of float
+        Objective vectors (area mm², mean LCI, worst GEC).
+
+    Returns
+    -------
+    bool
+        ``a`` is at least as good on every objective and better on one.
+
+    Examples
+    --------
+    >>> from planar2t.optimise import dominates
+    >>> dominates([2000.0, 2.0, 3.0], [1500.0, 2.5, 3.0]), dominates([2000.0, 2.0, 3.0], [2500.0, 1.0, 1.0])
+    (True, False)
+    """
     ma = _minimised(dict(zip(OBJECTIVES, a)))
     mb = _minimised(dict(zip(OBJECTIVES, b)))
     return all(x <= y for x, y in zip(ma, mb)) and any(x < y for x, y in zip(ma, mb))
@@ -166,8 +267,45 @@ def nsga2(
     seed: int = 0,
 ) -> tuple[FloatArray, FloatArray]:
     """pymoo's NSGA-II on a problem given as ``evaluate_many(X) -> (F, G)`` (minimised
-    objectives and constraints, G ≤ 0 feasible), within ``bounds``. Returns the final
-    non-dominated (X, F)."""
+    objectives and constraints, G ≤ 0 feasible), within ``bounds``.
+
+    Parameters
+    ----------
+    evaluate_many : callable
+        ``evaluate_many(X)`` for X (n, d) returns F (n, n_obj) and G (n, 1).
+    bounds : sequence of (float, float)
+        Low and high of each variable.
+    n_obj : int
+        Number of objectives.
+    population : int, optional
+        Population size.
+    generations : int, optional
+        Generations run.
+    seed : int, optional
+        pymoo's seed: the same seed proposes the same candidates.
+
+    Returns
+    -------
+    X : ndarray, shape (m, d)
+        The final non-dominated variables.
+    F : ndarray, shape (m, n_obj)
+        Their objectives.
+
+    Raises
+    ------
+    ValueError
+        pymoo is not installed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t.optimise import nsga2
+    >>> def two(X):  # minimise x and (x - 1)²; always feasible
+    ...     return np.column_stack([X[:, 0], (X[:, 0] - 1) ** 2]), np.full((len(X), 1), -1.0)
+    >>> X, F = nsga2(two, [(0.0, 2.0)], 2, population=8, generations=3)
+    >>> F.shape[1], bool(np.allclose(F[:, 0], X[:, 0]))  # the front's objectives, as evaluated
+    (2, True)
+    """
     try:
         from pymoo.algorithms.moo.nsga2 import NSGA2
         from pymoo.core.problem import Problem
@@ -204,7 +342,44 @@ def optimise(
 ) -> Front:
     """The Pareto front of a topology (a synthesized mechanism's name, e.g. ``"PPa-PPa"``)
     within a footprint (default: the prototype's; its rail is kept, the variables replace the
-    rest)."""
+    rest).
+
+    Parameters
+    ----------
+    name : str
+        The topology.
+    population : int, optional
+        NSGA-II population, >= 4.
+    generations : int, optional
+        Generations, >= 1.
+    seed : int, optional
+        Seed of the optimiser.
+    step : float, optional
+        Grid step of each evaluation (mm).
+    executor : concurrent.futures.Executor, optional
+        Runs the evaluations (in process by default).
+    cache_file : str or Path, optional
+        A JSON-lines file of evaluations, read back to resume.
+    footprint : Footprint, optional
+        The base footprint.
+
+    Returns
+    -------
+    Front
+        The final non-dominated candidates.
+
+    Raises
+    ------
+    ValueError
+        A bad ``population`` or ``generations``, an unknown topology, or pymoo missing.
+
+    Examples
+    --------
+    >>> from planar2t.optimise import optimise
+    >>> front = optimise("PPa-PPa", population=4, generations=1)
+    >>> sorted(front.rows()[0])
+    ['GEC_max', 'area_mm2', 'half_bar', 'mean_LCI', 'rod_A', 'rod_B']
+    """
     base = footprint or Footprint()
     for label, v, low in (("population", population, 4), ("generations", generations, 1)):
         if isinstance(v, bool) or not isinstance(v, int) or v < low:
@@ -243,7 +418,26 @@ def optimise(
 
 def prototype_point(step: float = STEP, footprint: Footprint | None = None) -> dict[str, float]:
     """The prototype (the PPa-PPa of the footprint's default dimensioning; for the default
-    footprint, rods 100 and bars 2 × 22.5 mm: Sec. IV-B's) on the optimiser's objectives."""
+    footprint, rods 100 and bars 2 × 22.5 mm: Sec. IV-B's) on the optimiser's objectives.
+
+    Parameters
+    ----------
+    step : float, optional
+        Grid step (mm).
+    footprint : Footprint, optional
+        The footprint; the prototype's by default.
+
+    Returns
+    -------
+    dict of str to float
+        As :func:`evaluate`.
+
+    Examples
+    --------
+    >>> from planar2t.optimise import prototype_point
+    >>> prototype_point()["area_mm2"]
+    1250.0
+    """
     fp = footprint or Footprint()
     values = {"rod_A": fp.rod, "rod_B": fp.rod_B or fp.rod, "half_bar": fp.half_bar}
     return evaluate(("PPa-PPa", values, _branches("PPa-PPa", fp), step, fp))
@@ -251,7 +445,30 @@ def prototype_point(step: float = STEP, footprint: Footprint | None = None) -> d
 
 def verdict(fronts: Mapping[str, Front], prototype: Mapping[str, float]) -> dict[str, Any]:
     """Where the prototype sits relative to its own (PPa-PPa) front, and which topology's front
-    reaches the best value of each objective."""
+    reaches the best value of each objective.
+
+    Parameters
+    ----------
+    fronts : mapping of str to Front
+        Fronts by topology name.
+    prototype : mapping of str to float
+        The prototype's objectives (:func:`prototype_point`).
+
+    Returns
+    -------
+    dict of str to Any
+        ``prototype``; with a PPa-PPa front, ``dominated_by`` (its members that dominate the
+        prototype), ``front_size`` and ``best_dominating``; ``best_per_objective``
+        (topology and value).
+
+    Examples
+    --------
+    >>> from planar2t.optimise import optimise, prototype_point, verdict
+    >>> v = verdict({"PPa-PPa": optimise("PPa-PPa", population=4, generations=1)},
+    ...             prototype_point())
+    >>> sorted(v), v["best_per_objective"]["area_mm2"]["topology"]
+    (['best_per_objective', 'dominated_by', 'front_size', 'prototype'], 'PPa-PPa')
+    """
     p = [prototype[k] for k in OBJECTIVES]
     out: dict[str, Any] = {"prototype": dict(prototype)}
     own = fronts.get("PPa-PPa")
