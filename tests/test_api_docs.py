@@ -42,7 +42,7 @@ PENDING_MODULES = {
 }
 
 # Modules of this change whose docstrings are still being written (emptied as they land).
-NOT_YET_WRITTEN = {"planar2t.pose_drawing", "planar2t.paper_figures"}
+NOT_YET_WRITTEN = {"planar2t.paper_figures"}
 
 # Names whose docstring cannot follow the pattern; each says why.
 EXEMPT: set[str] = set()

@@ -51,7 +51,18 @@ class Pose:
     """Everything drawn for a pose: the platform point, the sliders (mm), the angles (rad),
     ``rods`` (2 limbs, 3 rods, 2 ends, xy) as :func:`planar2t.rod_clearance` returns them,
     ``reason`` (the failed constraints' bits, 0 in the workspace) and ``violated`` (their names).
-    ``rods`` is None when a limb cannot reach the height (reach_A / reach_B)."""
+    ``rods`` is None when a limb cannot reach the height (reach_A / reach_B).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.pose_drawing import Pose
+    >>> Pose.at(p2t.Design.paper(), 500.0, 90.0).violated
+    ('stroke_A', 'stroke_B')
+    >>> pose = Pose.at(p2t.Design.paper(), 110.0, 90.0)
+    >>> pose.reason, round(pose.x_A5, 3), pose.rods.shape
+    (0, 66.411, (2, 3, 2, 2))
+    """
 
     x_P: float
     y_P: float
@@ -105,7 +116,31 @@ def parallelogram_rods(design: Design, x_P: float, y_P: float, x_A5: float,
     """The rods of both parallelograms, (2 limbs, 3 rods, 2 ends, xy) mm, in the order of
     :func:`planar2t.rod_clearance` (A1A2, A3A4, A2A4, B1B2, B3B4, B2B4): the bars A1A3, B1B3 are
     centred on the sliders A5, B5 and the top bars on A6 = x_P − L3 − L6, B6 = x_P + L5 + L6
-    (Fig. 8, Sec. III)."""
+    (Fig. 8, Sec. III).
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm).
+    x_P, y_P : float
+        The platform point (mm).
+    x_A5, x_B5 : float
+        The sliders (mm); not checked against the platform point.
+
+    Returns
+    -------
+    ndarray, shape (2, 3, 2, 2)
+        Limb, rod, end, xy (mm).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.pose_drawing import parallelogram_rods
+    >>> d = p2t.Design.paper()
+    >>> q = p2t.ik(d, 110.0, 90.0)
+    >>> parallelogram_rods(d, 110.0, 90.0, q.x_A5, q.x_B5)[0, 0].round(3).tolist()  # A1A2
+    [[43.911, 0.0], [87.5, 90.0]]
+    """
     d = design
     a6, b6 = x_P - d.L3 - d.L6, x_P + d.L5 + d.L6
     a1, a3 = (x_A5 - d.L3, 0.0), (x_A5 + d.L3, 0.0)
@@ -117,7 +152,37 @@ def parallelogram_rods(design: Design, x_P: float, y_P: float, x_A5: float,
 
 def capsule(ax: Axes, a: Any, b: Any, diameter: float, colour: str, z: float = 2.0,
             alpha: float = 1.0) -> None:
-    """A rod from a to b as a capsule of the given diameter, in data units (mm)."""
+    """A rod from a to b as a capsule of the given diameter, in data units (mm).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    a, b : pair of float
+        The rod's ends (mm).
+    diameter : float
+        The rod's diameter (mm).
+    colour : str
+        A matplotlib colour.
+    z : float, optional
+        Drawing order.
+    alpha : float, optional
+        Opacity.
+
+    Returns
+    -------
+    None
+        The patches are added to ``ax``: a rectangle (when a ≠ b) and a disc at each end.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> from planar2t.pose_drawing import capsule
+    >>> ax = Figure().add_subplot()
+    >>> capsule(ax, (0.0, 0.0), (10.0, 0.0), 4.0, "C0")
+    >>> len(ax.patches)
+    3
+    """
     (x0, y0), (x1, y1) = a, b
     length = math.hypot(x1 - x0, y1 - y0)
     r = diameter / 2
@@ -159,13 +224,71 @@ def _angle_arc(ax: Axes, centre: Any, theta: float, allowed: tuple[float, float]
 def draw_pose(design: Design, x_P: float, y_P: float, ax: Axes | None = None, *,
               labels: bool = True, title: bool = True) -> Axes:
     """Draws the mechanism at platform point (x_P, y_P) mm into ``ax`` (a new figure when None)
-    and returns the axes. Infeasible poses are drawn with the violated constraints in red."""
+    and returns the axes. Infeasible poses are drawn with the violated constraints in red.
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm, rad).
+    x_P, y_P : float
+        The platform point (mm, model frame).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw.
+    labels : bool, optional
+        Label the joints.
+    title : bool, optional
+        Title the axes with the pose and its verdict.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+
+    Raises
+    ------
+    ValueError
+        A non-finite x_P or y_P.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.pose_drawing import draw_pose
+    >>> draw_pose(p2t.Design.paper(), 110.0, 90.0).get_title()
+    '2-PPa at P = (110, 90) mm: in the workspace'
+    """
     return draw_configuration(design, Pose.at(design, x_P, y_P), ax, labels=labels, title=title)
 
 
 def draw_configuration(design: Design, pose: Pose, ax: Axes | None = None, *,
                        labels: bool = True, title: bool = True) -> Axes:
-    """Draws a :class:`Pose` (see :func:`draw_pose`)."""
+    """Draws a :class:`Pose` (see :func:`draw_pose`).
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm, rad).
+    pose : Pose
+        From :meth:`Pose.at` or :meth:`Pose.configuration` (any assembly branch).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure when None.
+    labels, title : bool, optional
+        As for :func:`draw_pose`.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+
+    Examples
+    --------
+    >>> import math
+    >>> import planar2t as p2t
+    >>> from planar2t.pose_drawing import Pose, draw_configuration
+    >>> d = p2t.Design.paper()
+    >>> ax = draw_configuration(d, Pose.configuration(d, 110.0, 1.0, math.pi - 1.0))
+    >>> ax.get_title()
+    '2-PPa at P = (110, 84.1471) mm: constraints not checked'
+    """
     if ax is None:
         ax = new_figure((8.0, 4.8)).add_subplot()
     x_P, y_P = pose.x_P, pose.y_P
@@ -285,7 +408,32 @@ ROD_PAIRS = ((1, 0), (0, 0), (1, 1), (0, 1), (2, 0), (2, 1), (0, 2), (1, 2))
 
 def closest_rods(rods: FloatArray) -> tuple[float, FloatArray, FloatArray, tuple[int, int]]:
     """The closest pair of a limb-A rod and a limb-B rod (eq. 21): the axis distance (mm), the
-    closest points on each and the pair's indices into ``rods[0]``, ``rods[1]``."""
+    closest points on each and the pair's indices into ``rods[0]``, ``rods[1]``.
+
+    Parameters
+    ----------
+    rods : ndarray, shape (2, 3, 2, 2)
+        Limb, rod, end, xy (mm), as :func:`parallelogram_rods` gives them.
+
+    Returns
+    -------
+    distance : float
+        The smallest axis distance (mm); ties go in the order of :data:`ROD_PAIRS`.
+    p, q : ndarray, shape (2,)
+        The closest points on the limb-A and limb-B rod (mm).
+    pair : tuple of two int
+        The rods' indices.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t.pose_drawing import closest_rods
+    >>> a = [[[0, 0], [0, 10]], [[10, 0], [10, 10]], [[0, 10], [10, 10]]]
+    >>> b = [[[13, 0], [13, 10]], [[20, 0], [20, 10]], [[13, 10], [20, 10]]]
+    >>> d, p, q, pair = closest_rods(np.array([a, b], dtype=float))
+    >>> d, pair
+    (3.0, (1, 0))
+    """
     best: tuple[float, FloatArray, FloatArray, tuple[int, int]] = (
         math.inf, np.zeros(2), np.zeros(2), (-1, -1))
     for i, j in ROD_PAIRS:
@@ -297,7 +445,29 @@ def closest_rods(rods: FloatArray) -> tuple[float, FloatArray, FloatArray, tuple
 
 def segment_closest(a: Any, b: Any) -> tuple[float, FloatArray, FloatArray]:
     """Closest points of segments a = (a0, a1) and b = (b0, b1) in the plane (mm): the minimum
-    over the four end-to-segment distances, or 0 at a crossing."""
+    over the four end-to-segment distances, or 0 at a crossing.
+
+    Parameters
+    ----------
+    a, b : pair of points
+        The segments' ends (mm).
+
+    Returns
+    -------
+    distance : float
+        Their distance (mm).
+    p, q : ndarray, shape (2,)
+        The closest points on ``a`` and ``b``.
+
+    Examples
+    --------
+    >>> from planar2t.pose_drawing import segment_closest
+    >>> d, p, q = segment_closest([(0, 0), (10, 0)], [(5, 3), (5, 10)])
+    >>> d, p.tolist(), q.tolist()
+    (3.0, [5.0, 0.0], [5.0, 3.0])
+    >>> segment_closest([(0, 0), (10, 10)], [(0, 10), (10, 0)])[0]  # crossing
+    0.0
+    """
     a0, a1 = np.asarray(a[0], float), np.asarray(a[1], float)
     b0, b1 = np.asarray(b[0], float), np.asarray(b[1], float)
 
@@ -337,7 +507,29 @@ def _mark_closest_rods(ax: Axes, pose: Pose, diameter: float) -> None:
 def pose_values(design: Design, x_P: float, y_P: float) -> dict[str, Any]:
     """The pose's numbers shown beside the drawing: joints (mm), angles (deg), LCI (eq. 23),
     LECI (eq. 31), singularity class and margin, the constraints violated. Indices are None
-    where a limb cannot reach."""
+    where a limb cannot reach.
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm, rad).
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    dict of str to Any
+        ``x_P``, ``y_P``, ``x_A5``, ``x_B5`` (mm), ``theta1_deg``, ``theta2_deg``, ``LCI``,
+        ``LECI``, ``singularity``, ``margin`` and ``violated`` (a list of names).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.pose_drawing import pose_values
+    >>> v = pose_values(p2t.Design.paper(), 110.0, 90.0)
+    >>> round(v["theta1_deg"], 4), round(v["LCI"], 4), v["singularity"], v["violated"]
+    (64.1581, 2.5491, 'none', [])
+    """
     pose = Pose.at(design, x_P, y_P)
     out: dict[str, Any] = {"x_P": x_P, "y_P": y_P, "x_A5": pose.x_A5, "x_B5": pose.x_B5,
                            "theta1_deg": math.degrees(pose.theta1),
@@ -354,7 +546,34 @@ def pose_values(design: Design, x_P: float, y_P: float) -> dict[str, Any]:
 def draw_indices(design: Design, x_P: float, y_P: float, ax: Axes, *,
                  step: float = 1.0) -> None:
     """The workspace outline (grid search, ``step`` mm) with the pose marked, and the pose's
-    local indices as a small table under it."""
+    local indices as a small table under it.
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm, rad).
+    x_P, y_P : float
+        The platform point (mm).
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    step : float, optional
+        Grid step of the workspace search (mm).
+
+    Returns
+    -------
+    None
+        Drawn into ``ax``.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from matplotlib.figure import Figure
+    >>> from planar2t.pose_drawing import draw_indices
+    >>> ax = Figure().add_subplot()
+    >>> draw_indices(p2t.Design.paper(), 110.0, 90.0, ax, step=5.0)
+    >>> "LCI = 2.5491" in ax.texts[0].get_text()
+    True
+    """
     from .workspace import design_grid, workspace
 
     w = workspace(design, design_grid(design, step=step), indices=False)
@@ -393,7 +612,31 @@ def draw_indices(design: Design, x_P: float, y_P: float, ax: Axes, *,
 
 def pose_figure(design: Design, x_P: float, y_P: float, *, beside: bool = True,
                 step: float = 1.0) -> Figure:
-    """:func:`draw_pose` on the left and, with ``beside``, :func:`draw_indices` on the right."""
+    """:func:`draw_pose` on the left and, with ``beside``, :func:`draw_indices` on the right.
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm, rad).
+    x_P, y_P : float
+        The platform point (mm).
+    beside : bool, optional
+        Add the workspace and indices panel.
+    step : float, optional
+        Its grid step (mm).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One or two panels, drawn without pyplot.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.pose_drawing import pose_figure
+    >>> len(pose_figure(p2t.Design.paper(), 110.0, 90.0, step=5.0).axes)
+    2
+    """
     fig = new_figure((12.0, 5.0) if beside else (8.0, 4.8))
     if beside:
         ax0, ax1 = fig.subplots(1, 2, width_ratios=[2.0, 1.0])
@@ -406,7 +649,38 @@ def pose_figure(design: Design, x_P: float, y_P: float, *, beside: bool = True,
 
 def draw_joints(design: Design, x_A5: float, x_B5: float, ax: Axes | None = None, *,
                 mode: str = "up", **kw: Any) -> Axes:
-    """:func:`draw_pose` at the forward kinematics (eqs. 17–18) of sliders x_A5, x_B5 (mm);
-    raises :class:`planar2t.UnreachableError` when the limbs cannot be assembled there."""
+    """:func:`draw_pose` at the forward kinematics (eqs. 17–18) of sliders x_A5, x_B5 (mm).
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm, rad).
+    x_A5, x_B5 : float
+        The sliders (mm).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw.
+    mode : {"up", "down"}, optional
+        The assembly mode.
+    **kw
+        Passed to :func:`draw_pose` (``labels``, ``title``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+
+    Raises
+    ------
+    planar2t.UnreachableError
+        The limbs cannot be assembled at these sliders.
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> from planar2t.pose_drawing import draw_joints
+    >>> q = p2t.ik(p2t.Design.paper(), 110.0, 90.0)
+    >>> draw_joints(p2t.Design.paper(), q.x_A5, q.x_B5).get_title()
+    '2-PPa at P = (110, 90) mm: in the workspace'
+    """
     p = fk(design, x_A5, x_B5, mode="down" if mode == "down" else "up", check_limits=False)
     return draw_pose(design, p.x_P, p.y_P, ax, **kw)
