@@ -41,9 +41,6 @@ PENDING_MODULES = {
     "planar2t.sweeps",
 }
 
-# Modules of this change whose docstrings are still being written (emptied as they land).
-NOT_YET_WRITTEN = {"planar2t.paper_figures"}
-
 # Names whose docstring cannot follow the pattern; each says why.
 EXEMPT: set[str] = set()
 
@@ -116,7 +113,7 @@ def test_public_names_have_numpy_docstrings() -> None:
         # The extension's classes report the package they are re-exported from as their module.
         core = _home(obj) in ("planar2t._core", "planar2t") and name in stub
         home = "planar2t._core" if core else _home(obj)
-        if qualname in EXEMPT or home in PENDING_MODULES | NOT_YET_WRITTEN:
+        if qualname in EXEMPT or home in PENDING_MODULES:
             continue
         doc = stub[name] if core else inspect.getdoc(obj) or ""
         checked += 1

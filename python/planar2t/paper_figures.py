@@ -56,7 +56,19 @@ WORKFLOW = (
 
 def fig7_workflow() -> Figure:
     """Fig. 7: the type-synthesis workflow as boxes and arrows (the steps of :data:`WORKFLOW`,
-    each carried out by :func:`planar2t.synthesize`)."""
+    each carried out by :func:`planar2t.synthesize`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel on its own Agg canvas.
+
+    Examples
+    --------
+    >>> from planar2t.paper_figures import fig7_workflow
+    >>> fig7_workflow().axes[0].get_title()
+    'Type synthesis by screw theory (Fig. 7)'
+    """
     fig = new_figure((7.5, 6.0))
     ax = fig.add_subplot()
     n = len(WORKFLOW)
@@ -96,7 +108,26 @@ def _dimension(ax: Axes, a: tuple[float, float], b: tuple[float, float], text: s
 def fig8_mechanism(design: Design | None = None, x_P: float = 110.0,
                    y_P: float = 90.0) -> Figure:
     """Fig. 8: the 2-PPa at (x_P, y_P) (default: the start of the Sec. V circle) with the frame
-    O-XY, the midpoints A5, A6, B5, B6 and the dimensions L1…L6, θ1, θ2 named on it."""
+    O-XY, the midpoints A5, A6, B5, B6 and the dimensions L1…L6, θ1, θ2 named on it.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The mechanism (mm, rad); the paper's prototype by default.
+    x_P, y_P : float, optional
+        The platform point (mm, model frame).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel; only the pose, without dimensions, where a limb cannot reach.
+
+    Examples
+    --------
+    >>> from planar2t.paper_figures import fig8_mechanism
+    >>> fig8_mechanism().axes[0].get_title().startswith("The 2-PPa (Fig. 8), the paper's prototype")
+    True
+    """
     d = design if design is not None else Design.paper()
     fig = new_figure((10.0, 6.0))
     ax = fig.add_subplot()
@@ -134,7 +165,14 @@ def fig8_mechanism(design: Design | None = None, x_P: float = 110.0,
 @dataclass(frozen=True)
 class SingularCase:
     """One panel of Fig. 9: the condition as the paper labels it, the rod lengths L2, L4 (mm)
-    and angles θ1, θ2 (rad) of a configuration satisfying it; L2 or L4 = 0 cannot be built."""
+    and angles θ1, θ2 (rad) of a configuration satisfying it; L2 or L4 = 0 cannot be built.
+
+    Examples
+    --------
+    >>> from planar2t.paper_figures import FIG9
+    >>> FIG9["a"].label, FIG9["a"].assemblable, FIG9["f"].assemblable
+    ('θ1 = π/2', True, False)
+    """
 
     label: str
     L2: float
@@ -169,7 +207,35 @@ FIG9_DESIGN = Design.paper().replace(L6=10.0)
 
 def singular_pose(case: SingularCase, design: Design | None = None) -> tuple[Design, Pose]:
     """The design (``design``'s other dimensions, default :data:`FIG9_DESIGN`, with the case's
-    L2 and L4) and the configuration of a case of Fig. 9, its point P at the rail's middle."""
+    L2 and L4) and the configuration of a case of Fig. 9, its point P at the rail's middle.
+
+    Parameters
+    ----------
+    case : SingularCase
+        A case of :data:`FIG9`, with L2, L4 > 0.
+    design : Design, optional
+        The other dimensions; :data:`FIG9_DESIGN` by default.
+
+    Returns
+    -------
+    design : Design
+        With the case's L2 and L4 (mm).
+    pose : Pose
+        The configuration (constraints not checked).
+
+    Raises
+    ------
+    ValueError
+        A case with a zero-length rod (the design refuses it), or angles at which the limbs do
+        not meet.
+
+    Examples
+    --------
+    >>> from planar2t.paper_figures import FIG9, singular_pose
+    >>> d, pose = singular_pose(FIG9["i"])  # L2 = L4 and θ1 = θ2 = 1 rad
+    >>> pose.x_P, round(pose.y_P, 4)
+    (97.5, 84.1471)
+    """
     base = design if design is not None else FIG9_DESIGN
     d = base.replace(L2=case.L2, L4=case.L4)
     return d, Pose.configuration(d, d.L1 / 2, case.theta1, case.theta2)
@@ -178,7 +244,24 @@ def singular_pose(case: SingularCase, design: Design | None = None) -> tuple[Des
 def fig9_singularities(design: Design | None = None) -> Figure:
     """Fig. 9: each singular case of Sec. IV-A drawn at a configuration, titled with its
     condition and the class :func:`planar2t.classify_singularity` computes for it; the cases
-    with a zero-length rod are stated as not assemblable."""
+    with a zero-length rod are stated as not assemblable.
+
+    Parameters
+    ----------
+    design : Design, optional
+        The dimensions other than L2, L4; :data:`FIG9_DESIGN` by default.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Nine panels, (a) to (i), on its own Agg canvas.
+
+    Examples
+    --------
+    >>> from planar2t.paper_figures import fig9_singularities
+    >>> fig9_singularities().axes[8].get_title().split(":")[0]
+    '(i) L2 = L4 & θ1 = θ2'
+    """
     fig = new_figure((15.0, 10.5))
     axes = fig.subplots(3, 3)
     for ax, (key, case) in zip(axes.flat, FIG9.items()):
@@ -219,7 +302,25 @@ def _foot(p: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
 
 
 def cross2(u: FloatArray, v: FloatArray) -> float:
-    """The z component of the cross product of two plane vectors."""
+    """The z component of the cross product of two plane vectors.
+
+    Parameters
+    ----------
+    u, v : ndarray, shape (2,)
+        Plane vectors.
+
+    Returns
+    -------
+    float
+        u_x v_y − u_y v_x.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t.paper_figures import cross2
+    >>> cross2(np.array([1.0, 0.0]), np.array([0.0, 2.0]))
+    2.0
+    """
     return float(u[0] * v[1] - u[1] * v[0])
 
 
@@ -233,7 +334,28 @@ def _meet(p: FloatArray, u: FloatArray, a: FloatArray, b: FloatArray) -> FloatAr
 def eq22_construction(design: Design, x_P: float, y_P: float) -> dict[str, FloatArray]:
     """The points of Fig. 10 for rods A3A4 and B1B2: C1, C2 on their extensions past A4 and B2,
     D1 (on line B1B2, A3D1 ⟂ A3A4), D3 (on line A3A4, B1D3 ⟂ B1B2), D2 (foot from A4 on line
-    B2C2) and D4 (foot from B2 on line A4C1)."""
+    B2C2) and D4 (foot from B2 on line A4C1).
+
+    Parameters
+    ----------
+    design : Design
+        The mechanism (mm).
+    x_P, y_P : float
+        The platform point (mm).
+
+    Returns
+    -------
+    dict of str to ndarray, shape (2,)
+        The points A3, A4, B1, B2, C1, C2, D1, D2, D3, D4 (mm, model frame).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from planar2t.paper_figures import FIG10_DESIGN, eq22_construction
+    >>> pts = eq22_construction(FIG10_DESIGN, 150.0, 80.0)
+    >>> float(np.hypot(*(pts["A4"] - pts["B2"])))  # |A4B2| = 2·L6
+    5.0
+    """
     rods = rod_clearance(design, x_P, y_P).rods
     a3, a4 = rods[0][1]
     b1, b2 = rods[1][0]
@@ -248,7 +370,28 @@ def fig10_interference(design: Design | None = None, x_P: float | None = None,
                        y_P: float = 80.0) -> Figure:
     """Fig. 10: rods A3A4 and B1B2 of limbs in one plane as capsules of the rod diameter, the
     construction points of eq. 22, the four distances it compares and the segment distance
-    planar2t measures (default: :data:`FIG10_DESIGN` at its middle, y_P = 80 mm)."""
+    planar2t measures (default: :data:`FIG10_DESIGN` at its middle, y_P = 80 mm).
+
+    Parameters
+    ----------
+    design : Design, optional
+        A design whose limbs share a plane; :data:`FIG10_DESIGN` by default.
+    x_P : float, optional
+        The platform's x (mm); the rail's middle by default.
+    y_P : float, optional
+        The platform's y (mm).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The pose, and the rods with the construction (with a zoomed inset).
+
+    Examples
+    --------
+    >>> from planar2t.paper_figures import fig10_interference
+    >>> fig10_interference().axes[1].get_title()
+    'Two adjacent rods (Fig. 10): capsules Ø D_BAR, construction of eq. 22'
+    """
     d = design if design is not None else FIG10_DESIGN
     x, y = (x_P if x_P is not None else d.L1 / 2), y_P
     pts = eq22_construction(d, x, y)
