@@ -13,15 +13,15 @@ import ast
 import importlib
 import inspect
 import re
+import shlex
 import subprocess
 import sys
 import warnings
 from pathlib import Path
 from typing import Any
 
+import pdoc
 import pytest
-
-pdoc = pytest.importorskip("pdoc")
 
 PACKAGES = ["planar2t", "planar2t.dynamixel", "planar2t.synthesis"]
 MODULES = [
@@ -118,7 +118,7 @@ def test_public_names_have_numpy_docstrings() -> None:
         doc = stub[name] if core else inspect.getdoc(obj) or ""
         checked += 1
         missing += problems(qualname, obj, doc)
-    assert checked > 10, checked
+    assert checked >= 100, checked  # the walk must not shrink unnoticed
     assert not missing, f"{len(missing)} of {checked} public names lack docs:\n" + "\n".join(missing)
 
 
@@ -168,11 +168,26 @@ def test_a_pdoc_warning_fails_the_build(tmp_path: Path) -> None:
         sys.modules.pop("broken_p2t_doc", None)
 
 
+def readme_pdoc_command() -> list[str]:
+    """The build command of README's "API reference" (the one .ci/run runs), as arguments."""
+    readme = Path(__file__).resolve().parents[1] / "README.md"
+    lines = [ln for ln in readme.read_text(encoding="utf-8").splitlines()
+             if ln.startswith("python -W error -m pdoc ")]
+    assert len(lines) == 1, lines
+    return shlex.split(lines[0])
+
+
+def test_readme_command_documents_the_packages() -> None:
+    args = readme_pdoc_command()
+    assert args[args.index("-d") + 1] == "numpy"
+    assert args[args.index("-o") + 2:] == PDOC_SPECS
+
+
 def test_reference_builds_with_warnings_as_errors(tmp_path: Path) -> None:
-    # The command README's "API reference" gives (apart from -o), as CI runs it.
-    r = subprocess.run([sys.executable, "-W", "error", "-m", "pdoc", "-d", "numpy",
-                        "-o", str(tmp_path), *PDOC_SPECS], capture_output=True, text=True,
-                       timeout=600)
+    # README's command as written, but into a temporary directory.
+    args = readme_pdoc_command()
+    args[args.index("-o") + 1] = str(tmp_path)
+    r = subprocess.run([sys.executable, *args[1:]], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     pages = {
         "planar2t.html": ["ik_batch", "Design", "run_trajectory", "emulator_session"],
