@@ -306,7 +306,9 @@ def run_trajectory(robot: Robot, trajectory: Trajectory | None = None,
     SafetyError
         The approach or the path fails a check before the run (nothing was sent).
     RobotError
-        The hardware faulted during the run; the exception carries ``experiment_result``
+        The hardware faulted during the run (an alert, a servo that stopped answering); this
+        exception, like any other that stops the run (a
+        :class:`~planar2t.dynamixel.DynamixelError`, Ctrl-C), carries ``experiment_result``
         (the steps so far) and ``stop_report``.
 
     Examples
