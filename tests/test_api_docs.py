@@ -122,6 +122,27 @@ def test_public_names_have_numpy_docstrings() -> None:
     assert not missing, f"{len(missing)} of {checked} public names lack docs:\n" + "\n".join(missing)
 
 
+def test_public_methods_have_a_summary() -> None:
+    # Methods and properties of the checked classes: a summary line at least (their class's
+    # docstring carries the example).
+    stub = _stub_docstrings()
+    missing, checked = [], 0
+    for qualname, cls in sorted(public_objects().items()):
+        home = _home(cls)
+        core = home in ("planar2t._core", "planar2t") and cls.__name__ in stub
+        if not inspect.isclass(cls) or home in PENDING_MODULES or core:
+            continue
+        for attr, member in vars(cls).items():
+            f = member.fget if isinstance(member, property) else getattr(member, "__func__", member)
+            if attr.startswith("_") or not inspect.isfunction(f):
+                continue
+            checked += 1
+            if not (f.__doc__ or "").strip():
+                missing.append(f"{qualname}.{attr}")
+    assert checked >= 150, checked
+    assert not missing, "public methods without a docstring: " + ", ".join(missing)
+
+
 def test_stub_docstrings_cover_every_public_stub_name() -> None:
     missing = [n for n, d in _stub_docstrings().items() if not n.startswith("_") and not d]
     assert not missing, "_core.pyi names without a docstring: " + ", ".join(missing)

@@ -360,6 +360,8 @@ class Robot:
 
     @property
     def homed(self) -> tuple[bool, bool]:
+        """Per axis (A, B): a home ties its encoder count to a slider position and the servo
+        has not lost its turn count since."""
         return tuple(r is not None and not s.needs_homing  # type: ignore[return-value]
                      for r, s in zip(self._ref, self.servos))
 

@@ -67,6 +67,7 @@ class ManualClock:
         return self.now
 
     def advance(self, dt: float) -> None:
+        """Moves time forward by ``dt`` s (>= 0; ValueError otherwise)."""
         if dt < 0:
             raise ValueError(f"dt must be >= 0, got {dt}")
         self.now += dt
@@ -127,6 +128,7 @@ class Emulator:
         return cls(servos, **kwargs)  # type: ignore[arg-type]
 
     def add(self, servo: VirtualServo) -> VirtualServo:
+        """Puts another servo on the bus and returns it."""
         with self.lock:
             self.servos.append(servo)
         return servo
@@ -383,6 +385,7 @@ class InProcessPort:
             raise serial.SerialException("emulator disconnected")
 
     def write(self, data: bytes) -> int:
+        """Sends bytes to the emulator; its replies become readable after their delays."""
         self._check()
         replies = self.emulator.receive(self._parser, bytes(data), self.baudrate)
         now = time.monotonic()
@@ -397,6 +400,7 @@ class InProcessPort:
             self._ready += heapq.heappop(self._pending)[2]
 
     def read(self, size: int = 1) -> bytes:
+        """Up to ``size`` bytes: waits until that many are due or :attr:`timeout` (s) passes."""
         self._check()
         start = time.monotonic()
         deadline = None if self.timeout is None else start + self.timeout
@@ -416,11 +420,13 @@ class InProcessPort:
 
     @property
     def in_waiting(self) -> int:
+        """Bytes readable now."""
         with self._cond:
             self._collect(time.monotonic())
             return len(self._ready)
 
     def reset_input_buffer(self) -> None:
+        """Discards the bytes readable now (replies still delayed arrive later)."""
         with self._cond:
             self._collect(time.monotonic())
             self._ready.clear()
@@ -432,6 +438,7 @@ class InProcessPort:
         """Nothing is buffered on output: writes are handled at once."""
 
     def close(self) -> None:
+        """Closes the port; reads and writes then fail as on a closed serial port."""
         self.is_open = False
 
 
@@ -498,6 +505,7 @@ class PtyServer:
         self._closed = False
 
     def start(self) -> PtyServer:
+        """Starts serving in a background thread; returns the server."""
         self._thread.start()
         return self
 

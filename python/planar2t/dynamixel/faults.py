@@ -75,6 +75,7 @@ class FaultInjector:
         self.count = 0
 
     def add(self, *faults: Fault) -> None:
+        """Adds faults to those that may fire."""
         self.faults.extend(faults)
 
     def decide(self, servo_id: int) -> list[Fault]:

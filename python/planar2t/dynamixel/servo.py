@@ -58,6 +58,7 @@ class Servo:
 
     # ------------------------------------------------------------------ raw access by name
     def field(self, name: str) -> Field:
+        """The control-table item ``name`` of this servo's model."""
         return self.table[name]
 
     def read(self, name: str, *, check_alert: bool = True) -> int:
@@ -104,6 +105,7 @@ class Servo:
 
     # ------------------------------------------------------------------ typed accessors
     def ping(self) -> PingInfo:
+        """Pings the servo: ID, model number and firmware."""
         return self.bus.ping(self.id)
 
     @property
@@ -184,6 +186,7 @@ class Servo:
 
     @property
     def moving(self) -> bool:
+        """Moving (122): whether the servo is moving towards its goal."""
         return bool(self.read("moving"))
 
     @property

@@ -192,6 +192,7 @@ class VirtualServo:
 
     @property
     def torque(self) -> bool:
+        """Torque Enable (64)."""
         return bool(self.mem[64])
 
     @property
