@@ -147,29 +147,41 @@ class Design:
         in different planes.
         """
     @property
-    def L1(self) -> float: ...
+    def L1(self) -> float:
+        """Length of the base rail (mm)."""
     @property
-    def L2(self) -> float: ...
+    def L2(self) -> float:
+        """Rod length of limb A's parallelogram, A1A2 = A3A4 (mm)."""
     @property
-    def L3(self) -> float: ...
+    def L3(self) -> float:
+        """Half length of limb A's bars, A1A3 = A2A4 = 2·L3 (mm)."""
     @property
-    def L4(self) -> float: ...
+    def L4(self) -> float:
+        """Rod length of limb B's parallelogram, B1B2 = B3B4 (mm)."""
     @property
-    def L5(self) -> float: ...
+    def L5(self) -> float:
+        """Half length of limb B's bars, B1B3 = B2B4 = 2·L5 (mm)."""
     @property
-    def L6(self) -> float: ...
+    def L6(self) -> float:
+        """X offset from A4 (and B2) to the platform point P (mm)."""
     @property
-    def rod_diameter(self) -> float: ...
+    def rod_diameter(self) -> float:
+        """Diameter of the rods, for the interference check of eq. 21 (mm)."""
     @property
-    def x_A5_range(self) -> tuple[float, float]: ...
+    def x_A5_range(self) -> tuple[float, float]:
+        """Stroke of slider A5, (low, high) mm."""
     @property
-    def x_B5_range(self) -> tuple[float, float]: ...
+    def x_B5_range(self) -> tuple[float, float]:
+        """Stroke of slider B5, (low, high) mm."""
     @property
-    def theta1_range(self) -> tuple[float, float]: ...
+    def theta1_range(self) -> tuple[float, float]:
+        """Range of θ1, the slope of A3A4 from +X, (low, high) rad."""
     @property
-    def theta2_range(self) -> tuple[float, float]: ...
+    def theta2_range(self) -> tuple[float, float]:
+        """Range of θ2, the slope of B3B4 from +X, (low, high) rad."""
     @property
-    def limb_planes(self) -> tuple[int, int]: ...
+    def limb_planes(self) -> tuple[int, int]:
+        """The plane (layer along Z) of each limb."""
     def is_symmetric(self) -> bool:
         """Whether L2 = L4 and L3 = L5: the mirror-symmetric case of eq. 25."""
     def limbs_coplanar(self) -> bool:
@@ -221,21 +233,29 @@ class Grid:
         95}.
         """
     @property
-    def step(self) -> float: ...
+    def step(self) -> float:
+        """Node spacing (mm)."""
     @property
-    def nx(self) -> int: ...
+    def nx(self) -> int:
+        """Number of nodes along X."""
     @property
-    def ny(self) -> int: ...
+    def ny(self) -> int:
+        """Number of nodes along Y."""
     @property
-    def shape(self) -> tuple[int, int]: ...
+    def shape(self) -> tuple[int, int]:
+        """(ny, nx), the shape of the maps over the grid."""
     @property
-    def x_anchor(self) -> float: ...
+    def x_anchor(self) -> float:
+        """X of a point the lattice passes through (mm)."""
     @property
-    def y_anchor(self) -> float: ...
+    def y_anchor(self) -> float:
+        """Y of a point the lattice passes through (mm)."""
     @property
-    def x(self) -> _F: ...
+    def x(self) -> _F:
+        """The nodes' x_P values, shape (nx,) mm."""
     @property
-    def y(self) -> _F: ...
+    def y(self) -> _F:
+        """The nodes' y_P values, shape (ny,) mm."""
     def __len__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
     def __eq__(self, value: object, /) -> bool: ...
@@ -262,13 +282,17 @@ class IKSolution:
 
     def __new__(cls, x_A5: float, x_B5: float, theta1: float, theta2: float) -> IKSolution: ...
     @property
-    def x_A5(self) -> float: ...
+    def x_A5(self) -> float:
+        """Slider A5 (mm)."""
     @property
-    def x_B5(self) -> float: ...
+    def x_B5(self) -> float:
+        """Slider B5 (mm)."""
     @property
-    def theta1(self) -> float: ...
+    def theta1(self) -> float:
+        """Slope of A3A4 from +X (rad)."""
     @property
-    def theta2(self) -> float: ...
+    def theta2(self) -> float:
+        """Slope of B3B4 from +X (rad)."""
     def to_dict(self) -> dict[str, float]:
         """The four values by name."""
     def __reduce__(self) -> tuple[Any, tuple[float, float, float, float]]: ...
@@ -294,13 +318,17 @@ class FKSolution:
 
     def __new__(cls, x_P: float, y_P: float, theta1: float, theta2: float) -> FKSolution: ...
     @property
-    def x_P(self) -> float: ...
+    def x_P(self) -> float:
+        """Platform point, X (mm)."""
     @property
-    def y_P(self) -> float: ...
+    def y_P(self) -> float:
+        """Platform point, Y (mm)."""
     @property
-    def theta1(self) -> float: ...
+    def theta1(self) -> float:
+        """Slope of A3A4 from +X (rad)."""
     @property
-    def theta2(self) -> float: ...
+    def theta2(self) -> float:
+        """Slope of B3B4 from +X (rad)."""
     def to_dict(self) -> dict[str, float]:
         """The four values by name."""
     def __reduce__(self) -> tuple[Any, tuple[float, float, float, float]]: ...
@@ -466,13 +494,17 @@ class Mechanism:
     ) -> tuple[str, list[_LimbArgs], float, list[tuple[str, list[tuple[int, float]]]]]:
         """The constructor's arguments, (name, limbs, rod_diameter, error_sources)."""
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """The mechanism's name, e.g. "PPa-PPa"."""
     @property
-    def error_source_names(self) -> list[str]: ...
+    def error_source_names(self) -> list[str]:
+        """The names of the error sources (the columns of the error Jacobian)."""
     @property
-    def uniform_source_names(self) -> list[str]: ...
+    def uniform_source_names(self) -> list[str]:
+        """The names of the uniform error sources, whatever error_sources names."""
     @property
-    def has_rows(self) -> bool: ...
+    def has_rows(self) -> bool:
+        """True when the row path applies (both limbs actuated by sliders on the rail)."""
 
 def mechanism_ik(mech: Mechanism, x_P: float, y_P: float) -> tuple[list[float], list[float], int]:
     """IK on the working branches: joints of limb A, joints of limb B (mm or rad), reason code."""
