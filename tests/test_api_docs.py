@@ -25,7 +25,7 @@ import pytest
 
 PACKAGES = ["planar2t", "planar2t.dynamixel", "planar2t.synthesis"]
 MODULES = [
-
+    "planar2t.family",
     "planar2t.mechanism",
     "planar2t.optimise",
     "planar2t.pose_drawing",
