@@ -165,8 +165,10 @@ def test_pending_modules_are_real() -> None:
 # --- the rendered reference -------------------------------------------------------------------
 
 # The extension's page is built from its stub (pdoc reads the stub's docstrings for the module it
-# documents, not for the names planar2t re-exports).
-PDOC_SPECS = ["planar2t", "planar2t.dynamixel", "planar2t._core"]
+# documents, not for the names planar2t re-exports); the modules planar2t's __all__ does not name
+# are given one by one.
+PDOC_SPECS = ["planar2t", "planar2t.dynamixel", "planar2t._core", "planar2t.optimise",
+              "planar2t.pose_drawing", "planar2t.paper_figures"]
 
 
 def build_reference(out: Path, specs: list[str]) -> None:
@@ -216,6 +218,9 @@ def test_reference_builds_with_warnings_as_errors(tmp_path: Path) -> None:
         "planar2t/synthesis.html": ["synthesize", "qualify_joint"],
         "planar2t/family.html": ["Footprint"],
         "planar2t/_core.html": ["Design", "Grid", "ik_batch"],
+        "planar2t/optimise.html": ["optimise", "Front"],
+        "planar2t/pose_drawing.html": ["draw_pose", "Pose"],
+        "planar2t/paper_figures.html": ["fig9_singularities"],
     }
     for page, names in pages.items():
         text = (tmp_path / page).read_text(encoding="utf-8")
