@@ -74,6 +74,11 @@ def _home(obj: Any) -> str:
     return getattr(obj, "__module__", "") or ""
 
 
+def _pending(home: str) -> bool:
+    # A pending module that becomes a package (sweeps) keeps its submodules pending.
+    return any(home == m or home.startswith(m + ".") for m in PENDING_MODULES)
+
+
 def _section(doc: str, title: str) -> bool:
     return re.search(rf"^{title}\n-{{3,}}$", doc, re.M) is not None
 
@@ -113,7 +118,7 @@ def test_public_names_have_numpy_docstrings() -> None:
         # The extension's classes report the package they are re-exported from as their module.
         core = _home(obj) in ("planar2t._core", "planar2t") and name in stub
         home = "planar2t._core" if core else _home(obj)
-        if qualname in EXEMPT or home in PENDING_MODULES:
+        if qualname in EXEMPT or _pending(home):
             continue
         doc = stub[name] if core else inspect.getdoc(obj) or ""
         checked += 1
@@ -130,7 +135,7 @@ def test_public_methods_have_a_summary() -> None:
     for qualname, cls in sorted(public_objects().items()):
         home = _home(cls)
         core = home in ("planar2t._core", "planar2t") and cls.__name__ in stub
-        if not inspect.isclass(cls) or home in PENDING_MODULES or core:
+        if not inspect.isclass(cls) or _pending(home) or core:
             continue
         for attr, member in vars(cls).items():
             f = member.fget if isinstance(member, property) else getattr(member, "__func__", member)
