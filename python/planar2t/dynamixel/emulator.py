@@ -49,7 +49,16 @@ class Reply(NamedTuple):
 
 
 class ManualClock:
-    """A clock for tests: time stands still until :meth:`advance` (seconds)."""
+    """A clock for tests: time stands still until :meth:`advance` (seconds).
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import ManualClock
+    >>> clock = ManualClock()
+    >>> clock.advance(0.25)
+    >>> clock()
+    0.25
+    """
 
     def __init__(self, start: float = 0.0) -> None:
         self.now = start
@@ -58,6 +67,7 @@ class ManualClock:
         return self.now
 
     def advance(self, dt: float) -> None:
+        """Moves time forward by ``dt`` s (>= 0; ValueError otherwise)."""
         if dt < 0:
             raise ValueError(f"dt must be >= 0, got {dt}")
         self.now += dt
@@ -75,6 +85,16 @@ class Emulator:
     ``echo``: send every instruction back before its replies, as adapters without automatic
     direction control do. ``keep_requests``: how many received instruction packets
     :attr:`requests` keeps (the newest), so that a long-running server does not grow forever.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, Fault, InProcessPort
+    >>> emu = Emulator.with_servos([1], faults=[Fault("drop", at=[0])])  # lose the first reply
+    >>> with Bus(InProcessPort(emu), 57600, retries=2) as bus:
+    ...     bus.ping(1).model_number
+    311
+    >>> emu.faults.log  # (reply number, servo ID, fault)
+    [(0, 1, 'drop')]
     """
 
     def __init__(self, servos: Iterable[VirtualServo] = (), *, wire_timing: bool = False,
@@ -108,6 +128,7 @@ class Emulator:
         return cls(servos, **kwargs)  # type: ignore[arg-type]
 
     def add(self, servo: VirtualServo) -> VirtualServo:
+        """Puts another servo on the bus and returns it."""
         with self.lock:
             self.servos.append(servo)
         return servo
@@ -336,6 +357,13 @@ class InProcessPort:
 
     Replies become readable after their delay (real time). Reads block on a condition variable
     until enough bytes are due or the timeout passes; nothing spins.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator, InProcessPort
+    >>> with Bus(InProcessPort(Emulator.with_servos([1, 2])), 57600) as bus:
+    ...     [info.servo_id for info in bus.scan(0.5, expected=2)]
+    [1, 2]
     """
 
     def __init__(self, emulator: Emulator, baudrate: int = 57600) -> None:
@@ -357,6 +385,7 @@ class InProcessPort:
             raise serial.SerialException("emulator disconnected")
 
     def write(self, data: bytes) -> int:
+        """Sends bytes to the emulator; its replies become readable after their delays."""
         self._check()
         replies = self.emulator.receive(self._parser, bytes(data), self.baudrate)
         now = time.monotonic()
@@ -371,6 +400,7 @@ class InProcessPort:
             self._ready += heapq.heappop(self._pending)[2]
 
     def read(self, size: int = 1) -> bytes:
+        """Up to ``size`` bytes: waits until that many are due or :attr:`timeout` (s) passes."""
         self._check()
         start = time.monotonic()
         deadline = None if self.timeout is None else start + self.timeout
@@ -390,11 +420,13 @@ class InProcessPort:
 
     @property
     def in_waiting(self) -> int:
+        """Bytes readable now."""
         with self._cond:
             self._collect(time.monotonic())
             return len(self._ready)
 
     def reset_input_buffer(self) -> None:
+        """Discards the bytes readable now (replies still delayed arrive later)."""
         with self._cond:
             self._collect(time.monotonic())
             self._ready.clear()
@@ -406,6 +438,7 @@ class InProcessPort:
         """Nothing is buffered on output: writes are handled at once."""
 
     def close(self) -> None:
+        """Closes the port; reads and writes then fail as on a closed serial port."""
         self.is_open = False
 
 
@@ -449,6 +482,13 @@ class PtyServer:
     The slave side is put in raw mode at once and kept open here, so that clients may close and
     reopen it (the official SDK does so in ``setBaudRate``) without the master seeing EIO. The
     client's baud setting is read back from the terminal so that baud mismatches can be emulated.
+
+    Examples
+    --------
+    >>> from planar2t.dynamixel import Bus, Emulator
+    >>> with Emulator.with_servos([1, 2]).serve_pty() as server, Bus(server.path, 57600) as bus:
+    ...     server.path.startswith("/dev/"), bus.ping(2).servo_id
+    (True, 2)
     """
 
     def __init__(self, emulator: Emulator) -> None:
@@ -465,6 +505,7 @@ class PtyServer:
         self._closed = False
 
     def start(self) -> PtyServer:
+        """Starts serving in a background thread; returns the server."""
         self._thread.start()
         return self
 
