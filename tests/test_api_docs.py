@@ -30,16 +30,14 @@ MODULES = [
     "planar2t.optimise",
     "planar2t.pose_drawing",
     "planar2t.paper_figures",
-]
-
-# Docstrings written after the names change lands (issue 16, item 1 renames what these define).
-PENDING_MODULES = {
-    "planar2t.kinematics",
-    "planar2t.indices",
-    "planar2t.workspace",
-    "planar2t.mechanism",
+    "planar2t.plotting",
+    "planar2t.plotting_family",
+    "planar2t.plotting_experiment",
+    "planar2t.animation",
+    "planar2t.names",
+    "planar2t.results",
     "planar2t.sweeps",
-}
+]
 
 # Names whose docstring cannot follow the pattern; each says why.
 EXEMPT: set[str] = set()
@@ -72,11 +70,6 @@ def public_objects() -> dict[str, Any]:
 
 def _home(obj: Any) -> str:
     return getattr(obj, "__module__", "") or ""
-
-
-def _pending(home: str) -> bool:
-    # A pending module that becomes a package (sweeps) keeps its submodules pending.
-    return any(home == m or home.startswith(m + ".") for m in PENDING_MODULES)
 
 
 def _section(doc: str, title: str) -> bool:
@@ -118,7 +111,7 @@ def test_public_names_have_numpy_docstrings() -> None:
         # The extension's classes report the package they are re-exported from as their module.
         core = _home(obj) in ("planar2t._core", "planar2t") and name in stub
         home = "planar2t._core" if core else _home(obj)
-        if qualname in EXEMPT or _pending(home):
+        if qualname in EXEMPT:
             continue
         doc = stub[name] if core else inspect.getdoc(obj) or ""
         checked += 1
@@ -135,7 +128,7 @@ def test_public_methods_have_a_summary() -> None:
     for qualname, cls in sorted(public_objects().items()):
         home = _home(cls)
         core = home in ("planar2t._core", "planar2t") and cls.__name__ in stub
-        if not inspect.isclass(cls) or _pending(home) or core:
+        if not inspect.isclass(cls) or core:
             continue
         for attr, member in vars(cls).items():
             f = member.fget if isinstance(member, property) else getattr(member, "__func__", member)
@@ -162,18 +155,15 @@ def test_problems_reports_a_bare_function() -> None:
         "bare: lacks Parameters, Returns/Yields, Examples with a doctest"]
 
 
-def test_pending_modules_are_real() -> None:
-    for name in PENDING_MODULES:
-        importlib.import_module(name)
-
-
 # --- the rendered reference -------------------------------------------------------------------
 
 # The extension's page is built from its stub (pdoc reads the stub's docstrings for the module it
 # documents, not for the names planar2t re-exports); the modules planar2t's __all__ does not name
 # are given one by one.
-PDOC_SPECS = ["planar2t", "planar2t.dynamixel", "planar2t._core", "planar2t.optimise",
-              "planar2t.pose_drawing", "planar2t.paper_figures"]
+PDOC_SPECS = ["planar2t", "planar2t.dynamixel", "planar2t._core", "planar2t.names", "planar2t.sweeps",
+              "planar2t.optimise", "planar2t.plotting", "planar2t.plotting_family",
+              "planar2t.plotting_experiment", "planar2t.animation", "planar2t.pose_drawing",
+              "planar2t.paper_figures"]
 
 
 def build_reference(out: Path, specs: list[str]) -> None:
@@ -226,6 +216,9 @@ def test_reference_builds_with_warnings_as_errors(tmp_path: Path) -> None:
         "planar2t/optimise.html": ["optimise", "Front"],
         "planar2t/pose_drawing.html": ["draw_pose", "Pose"],
         "planar2t/paper_figures.html": ["fig9_singularities"],
+        "planar2t/names.html": ["QUANTITIES", "label"],
+        "planar2t/sweeps.html": ["sweep", "grid_designs"],
+        "planar2t/plotting.html": ["fig_workspace"],
     }
     for page, names in pages.items():
         text = (tmp_path / page).read_text(encoding="utf-8")

@@ -129,6 +129,12 @@ class ErrorIndices(Result):
         The error proportion of each DOF (eq. 33).
     LER_TxTy, LER_TyTx : float
         The error ratios Tx/Ty and Ty/Tx (eq. 34).
+
+    Examples
+    --------
+    >>> e = error_indices(Design.paper(), 97.5, 80.0)
+    >>> round(e.LER_TxTy, 4), e.LLECI == e.LECI, e.LAECI
+    (1.1195, True, None)
     """
 
     LECI: float
@@ -270,6 +276,11 @@ class LCIBatch(_Batch):
         NaN where ``reason != 0``.
     reason : ndarray of uint32, shape (N,)
         The reach bits, or :data:`planar2t.REASON_SINGULAR` where LCI is infinite.
+
+    Examples
+    --------
+    >>> lci_batch(Design.paper(), [[97.5, 80.0]]).LCI.round(4).tolist()
+    [2.0833]
     """
 
     LCI: FloatArray
@@ -286,6 +297,11 @@ class ErrorJacobianBatch(_Batch):
         Rows Tx, Ty; columns the sources of eq. 39 (mm/mm); NaN where ``reason != 0``.
     reason : ndarray of uint32, shape (N,)
         The reach bits, or :data:`planar2t.REASON_SINGULAR` at a type-II singularity.
+
+    Examples
+    --------
+    >>> error_jacobian_batch(Design.paper(), [[97.5, 80.0]]).J_E.shape
+    (1, 2, 7)
     """
 
     J_E: FloatArray
@@ -303,6 +319,11 @@ class ErrorIndicesBatch(_Batch):
         NaN where ``reason != 0``.
     reason : ndarray of uint32, shape (N,)
         The reach bits, or :data:`planar2t.REASON_SINGULAR` where LECI is infinite.
+
+    Examples
+    --------
+    >>> error_indices_batch(Design.paper(), [[97.5, 80.0]]).LER_TxTy.round(4).tolist()
+    [1.1195]
     """
 
     LECI: FloatArray

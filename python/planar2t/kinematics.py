@@ -47,6 +47,12 @@ class IKBatch(_Batch):
         The rod angles (rad).
     reason : ndarray of uint32, shape (N,)
         0 where feasible, else the bits of :data:`REASON_BITS` that fail.
+
+    Examples
+    --------
+    >>> b = ik_batch(Design.paper(), [[110.0, 90.0]])
+    >>> b.x_B5.round(3).tolist(), b.ok.tolist()
+    ([153.589], [True])
     """
 
     x_A5: FloatArray
@@ -68,6 +74,12 @@ class FKBatch(_Batch):
         The rod angles (rad).
     reason : ndarray of uint32, shape (N,)
         0 where feasible, else the bits of :data:`REASON_BITS` that fail.
+
+    Examples
+    --------
+    >>> s = ik(Design.paper(), 110.0, 90.0)
+    >>> fk_batch(Design.paper(), [[s.x_A5, s.x_B5]]).x_P.round(6).tolist()
+    [110.0]
     """
 
     x_P: FloatArray
@@ -89,6 +101,11 @@ class Jacobians(Result):
         [[η₁, y_P], [η₂, y_P]] as printed in eq. 19 (mm).
     J : ndarray, shape (2, 2)
         −J_Q⁻¹ J_X, with [ẋ_A5, ẋ_B5] = J [ẋ_P, ẏ_P] (mm/mm).
+
+    Examples
+    --------
+    >>> jacobians(Design.paper(), 97.5, 80.0).J_Q.tolist()
+    [[-60.0, 0.0], [0.0, 60.0]]
     """
 
     J_Q: FloatArray
@@ -134,6 +151,12 @@ class Singularity(_Determinants, Result):
     margin : float
         In [0, 1], the smallest of |cos θ1|, |cos θ2|, |sin θ1|, |sin θ2| and
         |η₁ − η₂|/(L2 + L4): 0 at a singularity.
+
+    Examples
+    --------
+    >>> s = singularity(Design.paper(), 97.5, 80.0)
+    >>> s.kind, s.det_JQ_normalised, s.det_JX_normalised
+    ('none', 0.36, 0.48)
     """
 
     kind: str
@@ -417,6 +440,11 @@ class RodClearance(Result):
         B3B4, B2B4.
     rod_diameter : float
         The design's rod diameter (mm).
+
+    Examples
+    --------
+    >>> rod_clearance(Design.paper(), 97.5, 80.0).rods.shape
+    (2, 3, 2, 2)
     """
 
     distance: float
@@ -472,6 +500,11 @@ class JacobiansBatch(_Batch):
     reason : ndarray of uint32, shape (N,)
         The reach bits where a limb cannot reach, or :data:`REASON_SINGULAR` at a type-I
         singularity (J undefined).
+
+    Examples
+    --------
+    >>> jacobians_batch(Design.paper(), [[97.5, 80.0]]).J_X.shape
+    (1, 2, 2)
     """
 
     J_Q: FloatArray
@@ -492,6 +525,11 @@ class SingularityBatch(_Determinants, _Batch):
         As in :class:`Singularity`; NaN where ``reason != 0``.
     reason : ndarray of uint32, shape (N,)
         The reach bits only.
+
+    Examples
+    --------
+    >>> singularity_batch(Design.paper(), [[97.5, 0.0]]).cases.tolist()
+    ['d']
     """
 
     kind: npt.NDArray[np.str_]
@@ -516,6 +554,11 @@ class RodClearanceBatch(_Batch):
         The design's rod diameter (mm).
     reason : ndarray of uint32, shape (N,)
         The reach bits where a limb cannot reach.
+
+    Examples
+    --------
+    >>> rod_clearance_batch(Design.paper(), [[97.5, 80.0]]).eq22.tolist()
+    [45.0]
     """
 
     distance: FloatArray

@@ -45,6 +45,12 @@ class Quantity:
     equation : str
         Where the paper defines it ("eq. 34", "Sec. IV-A"), or "" for a quantity the paper does
         not name.
+
+    Examples
+    --------
+    >>> q = QUANTITIES["area_mm2"]
+    >>> q.label, q.unit
+    ('area', 'mm²')
     """
 
     key: str
@@ -133,6 +139,18 @@ _DOF_SUFFIX = {"Tx": "Tx", "Ty": "Ty", "Tx/Ty": "TxTy", "Ty/Tx": "TyTx"}
 def label(key: str) -> str:
     """The label of a key, for text meant for reading; the key itself when the table lacks it.
 
+    Parameters
+    ----------
+    key : str
+        A key of :data:`QUANTITIES`.
+
+    Returns
+    -------
+    str
+        Its label.
+
+    Examples
+    --------
     >>> label("GER_TxTy")
     'GER(Tx/Ty)'
     """
@@ -141,7 +159,28 @@ def label(key: str) -> str:
 
 
 def deprecated(old: str, new: str, *, stacklevel: int = 3) -> None:
-    """Warns that ``old`` is 0.1's spelling of ``new``."""
+    """Warns that ``old`` is 0.1's spelling of ``new`` (a :class:`DeprecationWarning`).
+
+    Parameters
+    ----------
+    old, new : str
+        The two spellings.
+    stacklevel : int, default 3
+        Whose line the warning names: 3 is the caller of the function that calls this.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     deprecated("GER_Tx/Ty", "GER_TxTy")
+    >>> str(w[0].message)
+    "'GER_Tx/Ty' is the old spelling of 'GER_TxTy' (planar2t 0.1); it will be removed in 0.3"
+    """
     warnings.warn(f"{old!r} is the old spelling of {new!r} (planar2t 0.1); it will be removed in 0.3",
                   DeprecationWarning, stacklevel=stacklevel)
 
@@ -150,6 +189,18 @@ def current(name: V) -> V:
     """The key of a name: itself, or, for a spelling of 0.1, its key with a DeprecationWarning.
     Anything else is returned as it is, for the caller's own check to refuse.
 
+    Parameters
+    ----------
+    name : str or anything
+        A key, an old spelling, or a value to pass on.
+
+    Returns
+    -------
+    str or the value
+        The key of an old spelling, else ``name``.
+
+    Examples
+    --------
     >>> current("LCI")
     'LCI'
     """
@@ -166,6 +217,8 @@ class Columns(dict[str, V]):
     Maps, ``to_dict()`` results and sweep tables are of this type, so ``maps["LER_Tx/Ty"]``
     keeps working for one more release.
 
+    Examples
+    --------
     >>> import warnings
     >>> c = Columns({"LER_TxTy": 1.5})
     >>> with warnings.catch_warnings(record=True) as w:
@@ -182,7 +235,7 @@ class Columns(dict[str, V]):
         return self[new]
 
 
-def dof_dict(values: Mapping[str, float], prefix: str) -> dict[str, float]:
+def _dof_dict(values: Mapping[str, float], prefix: str) -> dict[str, float]:
     """0.1's ``GEC``/``GEP``/``GER`` dict ({"Tx": …, "Ty": …} or {"Tx/Ty": …, "Ty/Tx": …}) from
     the flat keys ``{prefix}_Tx`` …, for the deprecated properties."""
     return {dof: values[f"{prefix}_{suffix}"] for dof, suffix in _DOF_SUFFIX.items()

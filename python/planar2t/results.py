@@ -13,15 +13,15 @@ from typing import Any
 from .names import Columns
 
 
-def plain(v: Any) -> Any:
+def _plain(v: Any) -> Any:
     """A value as ``to_dict()`` gives it (see the module's docstring)."""
     to_dict = getattr(v, "to_dict", None)
     if callable(to_dict):
         return to_dict()
     if isinstance(v, tuple):
-        return [plain(x) for x in v]
+        return [_plain(x) for x in v]
     if isinstance(v, dict):
-        return {k: plain(x) for k, x in v.items()}
+        return {k: _plain(x) for k, x in v.items()}
     item = getattr(v, "item", None)
     if callable(item) and getattr(v, "ndim", None) == 0:
         return item()
@@ -48,4 +48,4 @@ class Result:
         dict
             ``{key: value}`` in field order; arrays as they are.
         """
-        return Columns({f.name: plain(getattr(self, f.name)) for f in fields(self)})  # type: ignore[arg-type]
+        return Columns({f.name: _plain(getattr(self, f.name)) for f in fields(self)})  # type: ignore[arg-type]

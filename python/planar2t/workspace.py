@@ -17,7 +17,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._core import Design, Grid
-from .names import Columns, current, deprecated, dof_dict
+from .names import Columns, _dof_dict, current, deprecated
 from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
@@ -114,6 +114,12 @@ class Workspace(Result):
         The fields asked for, by key (:data:`MAP_FIELDS`): x_A5, x_B5 (mm), theta1, theta2 (rad)
         and the local indices LCI, LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx and
         the singularity margin (dimensionless).
+
+    Examples
+    --------
+    >>> w = workspace(Design.paper(), design_grid(Design.paper(), step=2.0), fields="LCI")
+    >>> w.reason.shape, w.maps["LCI"].shape, w.points().shape
+    ((51, 98), (51, 98), (304, 2))
     """
 
     design: Design
@@ -265,7 +271,7 @@ class _GlobalMeans(Result):
 
     def _dofs(self, prefix: str) -> dict[str, float]:
         deprecated(prefix, f"{prefix}_Tx, {prefix}_Ty" if prefix != "GER" else "GER_TxTy, GER_TyTx")
-        return dof_dict(self.to_dict(), prefix)
+        return _dof_dict(self.to_dict(), prefix)
 
     @property
     def GEC(self) -> dict[str, float]:
@@ -303,6 +309,12 @@ class GlobalIndices(_GlobalMeans):
         The nodes' X and Y bounds (mm); None when ``poses == 0``.
     LECI_best_y : float
         The height (mm) of the node with the smallest LECI.
+
+    Examples
+    --------
+    >>> gi = global_indices()  # the prototype on the paper's grid
+    >>> gi.poses, round(gi.GEP_Tx, 4), gi.y_range
+    (1059, 0.8336, (67.0, 95.0))
     """
 
     poses: int
@@ -382,6 +394,11 @@ class ExactWorkspace(Result):
         The lowest and highest y_P of the workspace (mm).
     area_mm2 : float
         Its area (mm²).
+
+    Examples
+    --------
+    >>> round(exact_workspace().area_mm2, 2)
+    1251.1
     """
 
     y_range: tuple[float, float]

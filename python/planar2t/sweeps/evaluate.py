@@ -32,7 +32,22 @@ DEFAULT_OBJECTIVES: tuple[str, ...] = tuple(k for k in OBJECTIVES if k != "exact
 class GridSpec:
     """How to lay each design's pose grid: :func:`planar2t.design_grid` with these arguments
     (x_P ∈ [0, L1], 0 ≤ y_P ≤ min(L2, L4, y_max)). The paper's global indices use
-    ``GridSpec(step=1.0, x_anchor=0.5, y_max=95.0)`` (ERRATA 8)."""
+    ``GridSpec(step=1.0, x_anchor=0.5, y_max=95.0)`` (ERRATA 8).
+
+    Attributes
+    ----------
+    step : float
+        The node spacing (mm).
+    x_anchor, y_anchor : float
+        Nodes at anchor + k·step (mm).
+    y_max : float or None
+        A cap on y_P (mm).
+
+    Examples
+    --------
+    >>> GridSpec(step=2.0, y_max=95.0).for_design(Design.paper()).shape
+    (48, 98)
+    """
 
     step: float = 1.0
     x_anchor: float = 0.5
@@ -49,6 +64,7 @@ class GridSpec:
             raise ValueError(f"grid y_max = {self.y_max:g}: must be > 0 mm")
 
     def for_design(self, design: Design) -> Grid:
+        """The grid of one design: :func:`planar2t.design_grid` with these settings."""
         return design_grid(design, step=self.step, x_anchor=self.x_anchor, y_anchor=self.y_anchor,
                            y_max=self.y_max)
 

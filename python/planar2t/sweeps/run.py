@@ -40,21 +40,49 @@ def sweep(
     progress: Progress = False,
     results_file: str | os.PathLike[str] | None = None,
 ) -> Table:
-    """Workspace and global indices of every design, as a dict of (n,) NumPy columns in design
-    order: ``design`` (index), ``valid`` (the parameters make a :class:`Design`), the parameters
-    of :data:`PARAMETERS`, then the ``objectives`` (names of :data:`OBJECTIVES`; default
-    :data:`DEFAULT_OBJECTIVES`). A design without a workspace, or an invalid one, has NaN
-    indices and zero poses and areas.
+    """Workspace and global indices of every design (eqs. 35–37), on any executor.
 
-    ``grid``: a :class:`GridSpec` (each design gets its own grid; default 1 mm on half-integer
-    x_P), a mapping of its fields, or one :class:`Grid` for all designs. ``executor``: None runs
-    the batches here one after another (the core is parallel inside each design); any
-    ``concurrent.futures.Executor`` runs them there (``ProcessPoolExecutor``, a Dask
-    ``Client.get_executor()``, …). ``chunksize``: designs per task (default
-    :func:`auto_chunksize`). ``progress``: True for a progress bar (tqdm when installed), or a
-    callable ``(done, total)`` called after each batch — an exception from it stops the sweep.
-    ``results_file``: a JSON-lines file of finished batches; a re-run of the same sweep resumes.
+    Parameters
+    ----------
+    designs : DesignSamples or sequence of Design
+        The designs, e.g. from :func:`grid_designs` or :func:`lhs_designs`.
+    grid : GridSpec, mapping or Grid, optional
+        A :class:`GridSpec` (each design gets its own grid; default 1 mm on half-integer x_P),
+        a mapping of its fields, or one :class:`Grid` for all designs.
+    objectives : sequence of str, optional
+        Keys of :data:`OBJECTIVES` (default :data:`DEFAULT_OBJECTIVES`); 0.1's spellings
+        ("GER_Tx/Ty") are accepted with a DeprecationWarning.
+    executor : concurrent.futures.Executor, optional
+        None runs the batches here one after another (the core is parallel inside each design);
+        any executor runs them there (``ProcessPoolExecutor``, a Dask ``Client.get_executor()``).
+    chunksize : int, optional
+        Designs per task (default :func:`auto_chunksize`).
+    norm : {"spectral", "frobenius"}, default "spectral"
+        The norm of LECI.
+    path : {"rows", "nodes"}, default "rows"
+        As for :func:`planar2t.workspace`.
+    progress : bool or callable, default False
+        True for a progress bar (tqdm when installed), or a callable ``(done, total)`` called
+        after each batch; an exception from it stops the sweep.
+    results_file : path, optional
+        A JSON-lines file of finished batches; a re-run of the same sweep resumes from it.
 
+    Returns
+    -------
+    dict of str to ndarray, shape (n,)
+        Columns in design order: ``design`` (index), ``valid`` (the parameters make a
+        :class:`Design`), the parameters of :data:`PARAMETERS` (mm), then the objectives. A
+        design without a workspace, or an invalid one, has NaN indices and zero poses and areas.
+
+    Raises
+    ------
+    ValueError
+        For an unknown objective, norm or path, an empty sweep, a results file of another sweep.
+    TypeError
+        When a design is not a :class:`Design`.
+
+    Examples
+    --------
     >>> t = sweep([Design.paper()], GridSpec(y_max=95.0), ["GEC_Tx", "area_mm2"])
     >>> round(float(t["GEC_Tx"][0]), 4), float(t["area_mm2"][0])
     (1.8565, 1059.0)

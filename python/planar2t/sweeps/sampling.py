@@ -33,7 +33,21 @@ FloatArray = npt.NDArray[np.float64]
 class DesignSamples:
     """Sampled design parameters: one (n,) column per name of :data:`PARAMETERS` (mm). The
     other parameters (angle ranges, limb planes) come from ``base``; the slider strokes follow
-    the lengths by the paper's rule (``Design(L1=…, …)``)."""
+    the lengths by the paper's rule (``Design(L1=…, …)``).
+
+    Attributes
+    ----------
+    columns : dict of str to ndarray, shape (n,)
+        The parameters of each design (mm).
+    base : Design
+        Where the angle ranges and limb planes come from.
+
+    Examples
+    --------
+    >>> s = grid_designs({"L2": [100, 110]}, constraints={"L4": "L2"})
+    >>> len(s), s.design(1).L4
+    (2, 110.0)
+    """
 
     columns: dict[str, FloatArray]
     base: Design = field(default_factory=Design.paper)
@@ -108,9 +122,28 @@ def grid_designs(
 ) -> DesignSamples:
     """Every combination of the given parameter values (mm), the last parameter varying fastest.
 
-    Parameters not named come from ``constraints`` (expressions over parameter names, e.g.
-    ``{"L4": "L2", "L5": "L3", "L6": "-L3"}``) or from ``base`` (default: the prototype).
+    Parameters
+    ----------
+    values : mapping of str to sequence of float
+        The values of each swept parameter of :data:`PARAMETERS` (mm).
+    base : Design, optional
+        Where the parameters neither swept nor constrained come from; default the prototype.
+    constraints : mapping of str to str or float, optional
+        Parameters computed from others, as expressions over parameter names (+, −, ×, /,
+        numbers), e.g. ``{"L4": "L2", "L5": "L3", "L6": "-L3"}``.
 
+    Returns
+    -------
+    DesignSamples
+        The designs, one row each (an invalid parameter set is a row that sweeps as NaN).
+
+    Raises
+    ------
+    ValueError
+        For an unknown parameter, a bad value or expression, or more than :data:`MAX_DESIGNS`.
+
+    Examples
+    --------
     >>> s = grid_designs({"L2": [100, 110], "L3": [20, 22.5]}, constraints={"L4": "L2"})
     >>> len(s), s.columns["L4"].tolist()
     (4, [100.0, 100.0, 110.0, 110.0])
@@ -135,9 +168,36 @@ def lhs_designs(
     base: Design | None = None,
     constraints: Mapping[str, str | float] | None = None,
 ) -> DesignSamples:
-    """``n`` designs from a Latin hypercube over the given (low, high) bounds (mm): each
-    parameter's range is cut into n equal strata and each stratum holds one design, drawn with
-    ``np.random.default_rng(seed)``. Other parameters as in :func:`grid_designs`."""
+    """``n`` designs from a Latin hypercube over the given bounds: each parameter's range is cut
+    into n equal strata and each stratum holds one design.
+
+    Parameters
+    ----------
+    bounds : mapping of str to (float, float)
+        The (low, high) of each swept parameter (mm).
+    n : int
+        The number of designs, at most :data:`MAX_DESIGNS`.
+    seed : int, default 0
+        The seed of ``np.random.default_rng``: the same seed gives the same designs.
+    base, constraints
+        As for :func:`grid_designs`.
+
+    Returns
+    -------
+    DesignSamples
+        The designs, one row each.
+
+    Raises
+    ------
+    ValueError
+        For an unknown parameter, bounds that are not low < high, or a bad ``n`` or ``seed``.
+
+    Examples
+    --------
+    >>> s = lhs_designs({"L2": (90.0, 110.0)}, 4, seed=1)
+    >>> len(s), s.columns["L2"].round(2).tolist()
+    (4, [90.72, 99.74, 101.56, 107.12])
+    """
     n = check_count("n", n, 1)
     check_design_count(n, "n")
     seed = check_count("seed", seed, 0)
