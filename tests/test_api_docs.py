@@ -110,7 +110,6 @@ def test_public_names_have_numpy_docstrings() -> None:
         name = getattr(obj, "__name__", "")
         # The extension's classes report the package they are re-exported from as their module.
         core = _home(obj) in ("planar2t._core", "planar2t") and name in stub
-        home = "planar2t._core" if core else _home(obj)
         if qualname in EXEMPT:
             continue
         doc = stub[name] if core else inspect.getdoc(obj) or ""
