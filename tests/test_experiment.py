@@ -52,7 +52,7 @@ def test_a_full_circle_run(controller, tmp_path):
         _goals_inside_strokes(emu, robot)
         goals = emu.servo(1).goal_log[-73:]  # the run's goals (the stop adds one on leaving)
     assert result.completed and result.steps == 73
-    table = result.rmse()
+    table = result.rmse().to_dict()
     assert set(table) == KEYS and table["steps"] == 73
     assert table["rmse_xy"] == pytest.approx(math.hypot(table["rmse_x"], table["rmse_y"]))
     assert 0 < table["rmse_motor1"] < 0.2 and 0 < table["rmse_motor2"] < 0.2
@@ -65,7 +65,7 @@ def test_a_full_circle_run(controller, tmp_path):
     assert np.diff(times) == pytest.approx(np.full(72, dt), abs=1e-9)
     assert [g.value for g in goals] == list(result["goal_pulses_1"].astype(int))
     again = ExperimentResult.from_csv(log)
-    assert again.completed and again.rmse() == pytest.approx(table)
+    assert again.completed and again.rmse().to_dict() == pytest.approx(table)
     assert again.metadata["controller"] == controller and "design" in again.metadata
     assert again.metadata["firmware"] == {"1": 42, "2": 42}
     if controller == "pid":
@@ -149,7 +149,7 @@ def test_faults_that_end_the_run_stop_safely_with_a_complete_log(kind, tmp_path)
     again = ExperimentResult.from_csv(log)
     assert not again.completed and again.steps == partial.steps
     assert again.error.startswith(type(e.value).__name__)
-    assert again.rmse()["steps"] == partial.steps
+    assert again.rmse().steps == partial.steps
 
 
 def test_ctrl_c_stops_the_servos_turns_torque_off_and_keeps_the_log(tmp_path):

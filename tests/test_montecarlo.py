@@ -97,7 +97,7 @@ def test_seeded_runs_repeat_and_differ_by_seed(poses) -> None:
 def test_poses_outside_the_workspace_are_nan_rows() -> None:
     r = montecarlo(p2t.Design.paper(), [[97.5, 80.0], [5.0, 10.0]], 0.01, 20)
     assert np.isfinite(r.ratio[0]).all() and np.isnan(r.ratio[1]).all()
-    assert r.summary()["poses"] == 1
+    assert r.summary().poses == 1
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -20,11 +20,12 @@ from ._core import Design, Grid
 from .control import PAPER_GAINS, JointPID, OpenLoop, PIDGains, Trajectory, paper_circle
 from .design import design_from_mapping, design_to_toml, load_design, save_design
 from .errors import UnreachableError
-from .experiment import ExperimentResult, run_trajectory
+from .experiment import RMSE, ExperimentResult, run_trajectory
 from .indices import (
     ErrorIndices,
     ErrorIndicesBatch,
     ErrorJacobianBatch,
+    ErrorModel,
     LCIBatch,
     error_indices,
     error_indices_batch,
@@ -63,7 +64,9 @@ from .kinematics import (
 )
 from .mechanism import Mechanism, load_mechanism, save_mechanism
 from .montecarlo import (
+    DofAgreement,
     MonteCarloResult,
+    MonteCarloSummary,
     montecarlo,
     montecarlo_figure,
     montecarlo_scan,
@@ -97,10 +100,12 @@ __all__ = [
     "Design",
     "DesignSamples",
     "ErrorIndices",
+    "ErrorModel",
     "ErrorIndicesBatch",
     "ErrorJacobianBatch",
     "ExactWorkspace",
     "ExperimentResult",
+    "RMSE",
     "FKBatch",
     "FKSolution",
     "GlobalIndices",
@@ -114,6 +119,8 @@ __all__ = [
     "LCIBatch",
     "Mechanism",
     "MonteCarloResult",
+    "MonteCarloSummary",
+    "DofAgreement",
     "OpenLoop",
     "PIDGains",
     "Robot",

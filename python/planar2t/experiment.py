@@ -36,7 +36,9 @@ from .control import (
     paper_circle,
 )
 from .kinematics import fk
+from .names import deprecated
 from .published import table3
+from .results import Result
 from .robot import Robot, SafetyError
 
 FloatArray = npt.NDArray[np.float64]
@@ -64,6 +66,40 @@ PAPER_TABLE3: dict[str, dict[str, float]] = table3()
 
 
 @dataclass(frozen=True)
+class RMSE(Result):
+    """Table 3 of one run: root-mean-square errors over its steps (mm).
+
+    Attributes
+    ----------
+    rmse_x, rmse_y : float
+        Of the platform's X and Y: desired against the FK of the read-back joints.
+    rmse_xy : float
+        The overall error, hypot(rmse_x, rmse_y): Table 3's overall column equals it to its digits.
+    rmse_motor1, rmse_motor2 : float
+        Of the sliders x_A5 and x_B5: desired against read back.
+    steps : int
+        The steps of the run (NaN errors for a run of none).
+
+    Examples
+    --------
+    >>> RMSE(0.03, 0.04, 0.05, 0.01, 0.02, 100).to_dict()["rmse_xy"]
+    0.05
+    """
+
+    rmse_x: float
+    rmse_y: float
+    rmse_xy: float
+    rmse_motor1: float
+    rmse_motor2: float
+    steps: int
+
+    def __getitem__(self, key: str) -> float:
+        """Deprecated: 0.1 returned a dict; read the attribute."""
+        deprecated(f"rmse()[{key!r}]", f"rmse().{key}")
+        return float(getattr(self, key))
+
+
+@dataclass(frozen=True)
 class ExperimentResult:
     """The log of a run: one array per column of :data:`COLUMNS`.
 
@@ -84,7 +120,7 @@ class ExperimentResult:
     >>> from planar2t import ExperimentResult
     >>> from planar2t.experiment import COLUMNS
     >>> r = ExperimentResult({n: np.zeros(3) for n in COLUMNS})
-    >>> r.steps, r.rmse()["rmse_xy"]
+    >>> r.steps, r.rmse().rmse_xy
     (3, 0.0)
     """
 
@@ -102,18 +138,29 @@ class ExperimentResult:
         """The number of logged steps."""
         return int(self.columns["step"].size)
 
-    def rmse(self) -> dict[str, float]:
-        """Table 3: ``rmse_x``, ``rmse_y``, ``rmse_xy`` (= hypot), ``rmse_motor1``,
-        ``rmse_motor2`` (mm) and ``steps``."""
+    def rmse(self) -> RMSE:
+        """Table 3 of this run: the root-mean-square errors (mm).
+
+        Returns
+        -------
+        RMSE
+            ``rmse_x``, ``rmse_y``, ``rmse_xy`` (= hypot), ``rmse_motor1``, ``rmse_motor2`` (mm)
+            and ``steps``.
+
+        Examples
+        --------
+        >>> from planar2t.experiment import COLUMNS
+        >>> ExperimentResult({n: np.ones(4) for n in COLUMNS}).rmse().rmse_xy
+        0.0
+        """
         c = self.columns
 
         def r(a: FloatArray) -> float:
             return float(np.sqrt(np.mean(a**2))) if a.size else math.nan
 
         rx, ry = r(c["desired_x"] - c["fk_x"]), r(c["desired_y"] - c["fk_y"])
-        return {"rmse_x": rx, "rmse_y": ry, "rmse_xy": math.hypot(rx, ry),
-                "rmse_motor1": r(c["desired_x_A5"] - c["present_x_A5"]),
-                "rmse_motor2": r(c["desired_x_B5"] - c["present_x_B5"]), "steps": self.steps}
+        return RMSE(rx, ry, math.hypot(rx, ry), r(c["desired_x_A5"] - c["present_x_A5"]),
+                    r(c["desired_x_B5"] - c["present_x_B5"]), self.steps)
 
     def to_csv(self, path: str | Path) -> None:
         """Writes the log (metadata header, then the rows) as :func:`run_trajectory` does."""
@@ -402,7 +449,7 @@ def rmse_table(results: dict[str, ExperimentResult], *, paper: bool = True) -> s
     lines = ["| case | X | Y | overall | motor 1 | motor 2 |", "|---|---:|---:|---:|---:|---:|"]
     for name, r in results.items():
         t = r.rmse()
-        lines.append(f"| {name} (planar2t) | " + " | ".join(f"{t[k]:.4f}" for k in keys) + " |")
+        lines.append(f"| {name} (planar2t) | " + " | ".join(f"{getattr(t, k):.4f}" for k in keys) + " |")
         if paper and name in PAPER_TABLE3:
             lines.append(f"| {name} (paper) | " + " | ".join(f"{PAPER_TABLE3[name][k]:.4f}"
                                                          for k in keys) + " |")

@@ -231,7 +231,7 @@ def cmd_run(args: argparse.Namespace, session: _Session) -> int:
     # The table first: a figure that cannot be written below must not lose the run.
     table = result.rmse()
     if args.json:
-        _print(json.dumps(table, indent=2))
+        _print(json.dumps(table.to_dict(), indent=2))
     else:
         _print(rmse_table({args.controller: result}, paper=args.path == "circle"))
         _print(f"steps: {table['steps']}" + (f", log: {args.log}" if args.log else ""))

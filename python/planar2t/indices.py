@@ -202,6 +202,12 @@ class ErrorModel(Result):
         That of J_AE; None without angular sources.
     LEC, LEP : ndarray, shape (λ,)
         The error coefficient and proportion of each DOF row (eqs. 32–33).
+
+    Examples
+    --------
+    >>> m = error_model([[2.0, 0.0], [0.0, 2.0]], [[1.0, 0.0], [0.0, 1.0]])
+    >>> m.LEC.tolist(), m.LECI
+    ([0.5, 0.5], 1.0)
     """
 
     J_E: npt.NDArray[np.float64]

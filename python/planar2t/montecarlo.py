@@ -23,6 +23,8 @@ from ._arrays import as_pairs
 from ._core import Design
 from .indices import error_jacobian_batch
 from .kinematics import ik_batch
+from .names import deprecated
+from .results import Result
 from .workspace import workspace
 
 FloatArray = npt.NDArray[np.float64]
@@ -62,7 +64,7 @@ def sigma_vector(sigma: float | Sequence[float] | Mapping[str, float]) -> FloatA
 
 
 @dataclass(frozen=True)
-class MonteCarloResult:
+class MonteCarloResult(Result):
     """Sampled against predicted pose-error spread at each pose; (P, 2) arrays have columns Tx, Ty.
 
     ``sample_std`` is the standard deviation of the exact pose error over the samples that
@@ -125,26 +127,108 @@ class MonteCarloResult:
         """The relative standard error of a sample std of n normal draws, 1/sqrt(2(n − 1))."""
         return float(1.0 / np.sqrt(2.0 * (self.n - 1)))
 
-    def summary(self) -> dict[str, Any]:
-        """Workspace statistics of the agreement, per DOF (ignoring poses outside it)."""
-        out: dict[str, Any] = {
-            "sigma": dict(zip(ERROR_SOURCES, self.sigma.tolist(), strict=True)),
-            "n": self.n,
-            "poses": int(np.count_nonzero(np.isfinite(self.predicted_std[:, 0]))),
-            "sampling_error": self.sampling_error,
-            "failed_fraction": float(np.sum(self.failed) / (self.n * max(len(self.failed), 1))),
-        }
-        for i, dof in enumerate(DOFS):
+    def summary(self) -> MonteCarloSummary:
+        """Workspace statistics of the agreement, per DOF (ignoring poses outside it).
+
+        Returns
+        -------
+        MonteCarloSummary
+            The sources' sigma, the counts, and per DOF the ratio and nonlinearity statistics.
+
+        Examples
+        --------
+        >>> r = montecarlo(Design.paper(), [[97.5, 80.0]], n=200)
+        >>> s = r.summary()
+        >>> s.poses, 0.8 < s.Tx.ratio_mean < 1.2
+        (1, True)
+        """
+        def dof(i: int) -> DofAgreement:
             r, nl = self.ratio[:, i], self.nonlinearity[:, i]
             rel_bias = self.bias[:, i] / self.predicted_std[:, i]
-            out[dof] = {
-                "ratio_mean": float(np.nanmean(r)),
-                "ratio_min": float(np.nanmin(r)),
-                "ratio_max": float(np.nanmax(r)),
-                "nonlinearity_max_dev": float(np.nanmax(np.abs(nl - 1.0))),
-                "bias_max_rel": float(np.nanmax(np.abs(rel_bias))),
-            }
-        return out
+            return DofAgreement(float(np.nanmean(r)), float(np.nanmin(r)), float(np.nanmax(r)),
+                                float(np.nanmax(np.abs(nl - 1.0))), float(np.nanmax(np.abs(rel_bias))))
+
+        return MonteCarloSummary(
+            sigma=dict(zip(ERROR_SOURCES, self.sigma.tolist(), strict=True)),
+            n=self.n,
+            poses=int(np.count_nonzero(np.isfinite(self.predicted_std[:, 0]))),
+            sampling_error=self.sampling_error,
+            failed_fraction=float(np.sum(self.failed) / (self.n * max(len(self.failed), 1))),
+            Tx=dof(0),
+            Ty=dof(1),
+        )
+
+
+class _Keyed(Result):
+    """0.1's dict access, kept for one release."""
+
+    __slots__ = ()
+
+    def __getitem__(self, key: str) -> Any:
+        """Deprecated: 0.1 returned a dict; read the attribute."""
+        deprecated(f"summary()[{key!r}]", f"summary().{key}")
+        return getattr(self, key)
+
+
+@dataclass(frozen=True)
+class DofAgreement(_Keyed):
+    """Sampled against predicted spread of one DOF over the workspace poses.
+
+    Attributes
+    ----------
+    ratio_mean, ratio_min, ratio_max : float
+        sample_std / predicted_std: its mean, smallest and largest value.
+    nonlinearity_max_dev : float
+        The largest |sample_std / linear_std − 1|.
+    bias_max_rel : float
+        The largest |bias| / predicted_std.
+
+    Examples
+    --------
+    >>> DofAgreement(1.0, 0.9, 1.1, 0.01, 0.02).ratio_max
+    1.1
+    """
+
+    ratio_mean: float
+    ratio_min: float
+    ratio_max: float
+    nonlinearity_max_dev: float
+    bias_max_rel: float
+
+
+@dataclass(frozen=True)
+class MonteCarloSummary(_Keyed):
+    """:meth:`MonteCarloResult.summary`: the agreement of the error model over the poses.
+
+    Attributes
+    ----------
+    sigma : dict of str to float
+        The standard deviation of each error source of eq. 39 (mm).
+    n : int
+        Samples per pose.
+    poses : int
+        Poses inside the workspace.
+    sampling_error : float
+        1/sqrt(2(n − 1)), the relative standard error of a sample std.
+    failed_fraction : float
+        The samples whose perturbed mechanism did not assemble, as a fraction.
+    Tx, Ty : DofAgreement
+        The statistics per DOF.
+
+    Examples
+    --------
+    >>> s = montecarlo(Design.paper(), [[97.5, 80.0]], n=200).summary()
+    >>> s.n, round(s.sampling_error, 4), s.failed_fraction
+    (200, 0.0501, 0.0)
+    """
+
+    sigma: dict[str, float]
+    n: int
+    poses: int
+    sampling_error: float
+    failed_fraction: float
+    Tx: DofAgreement
+    Ty: DofAgreement
 
 
 def montecarlo(

@@ -88,8 +88,8 @@ def experiment_figure(result: ExperimentResult, title: str | None = None) -> Fig
     r = result.rmse()
     name = result.metadata.get("controller", "run")
     fig.suptitle(title or f"{result.metadata.get('path', 'path')}, controller {name}: RMSE X "
-                 f"{r['rmse_x']:.4f}, Y {r['rmse_y']:.4f}, M1 {r['rmse_motor1']:.4f}, "
-                 f"M2 {r['rmse_motor2']:.4f} mm" + ("" if result.completed else " (cut off)"))
+                 f"{r.rmse_x:.4f}, Y {r.rmse_y:.4f}, M1 {r.rmse_motor1:.4f}, "
+                 f"M2 {r.rmse_motor2:.4f} mm" + ("" if result.completed else " (cut off)"))
     return fig
 
 

@@ -471,12 +471,12 @@ def experiment_section(ctx: Context) -> Section:
     for c, label in (("open", "no controller"), ("pid", "PID control")):
         t = results[c].rmse()
         rows.append([f"{label}, planar2t ({'robot' if ctx.port else 'emulator'})",
-                     *[fmt(t[k], 4) for k in keys], str(t["steps"])])
+                     *[fmt(getattr(t, k), 4) for k in keys], str(t.steps)])
         if ctx.compare:
             rows.append([f"{label}, paper (printed, Table 3)",
                          *[printed(f"table3_{c}_{k}").text for k in keys],
                          printed("circle_steps").text])
-    pid_better = results["pid"].rmse()["rmse_xy"] < results["open"].rmse()["rmse_xy"]
+    pid_better = results["pid"].rmse().rmse_xy < results["open"].rmse().rmse_xy
     x0, y0 = circle.start
     r = circle.radius
     s.add(

@@ -152,7 +152,7 @@ def run_data(design: Design, log: Path) -> dict[str, Any]:
                      for rod in rod_clearance(design, float(x), float(y)).rods.reshape(6, 2, 2)])
     cols = ("t", "desired_x", "desired_y", "fk_x", "fk_y", "present_x_A5", "present_x_B5")
     return {"name": log.stem, **{k: [_num(v) for v in c[k]] for k in cols}, "rods": rods,
-            "rmse": {k: _num(v) for k, v in r.rmse().items()}}
+            "rmse": {k: _num(v) for k, v in r.rmse().to_dict().items()}}
 
 
 def page_data(design: Design, logs: dict[str, Path], *, paper: bool) -> dict[str, Any]:
