@@ -1,4 +1,5 @@
-//! The crate's one error type. Its mapping to Python exceptions lives in `python.rs`.
+//! The crate's one error type. Its mapping to Python exceptions lives in `python/mod.rs`, in
+//! the one `impl From<Error> for PyErr`.
 
 use crate::reason::Reason;
 
@@ -39,6 +40,34 @@ pub enum Error {
     /// A long computation stopped because its [`crate::cancel::Cancel`] flag was set (Ctrl-C).
     #[error("interrupted")]
     Interrupted,
+    /// A pose of a general mechanism (`crate::mechanism`) it cannot take; its reason bits are
+    /// the engine's own (`crate::mechanism::analysis::REASONS`), not the 2-PPa's.
+    #[error("{what} is unreachable: {}", crate::mechanism::analysis::describe(*reason))]
+    MechanismUnreachable {
+        /// The pose, formatted (`(x_P, y_P) = (110, 90)`).
+        what: String,
+        /// The engine's reason bits.
+        reason: Reason,
+    },
+    /// A quantity that is undefined at a singular pose: `what is why`.
+    #[error("{what} is {why}")]
+    Singular {
+        /// The pose, formatted (`(x_P, y_P) = (0, 0)`).
+        what: String,
+        /// Which singularity, and what it leaves undefined.
+        why: String,
+    },
+    /// An argument of the wrong kind (a bool for a number, a list for an array, an unknown
+    /// keyword): Python's `TypeError`. The message names the argument.
+    #[error("{0}")]
+    WrongType(String),
+    /// An argument whose shape, length or composition is wrong, where `name = value: rule`
+    /// does not fit (an array's shape, a count of items, an unknown name). The message names it.
+    #[error("{0}")]
+    BadArgument(String),
+    /// A worker thread of a long call panicked.
+    #[error("planar2t: a worker thread failed")]
+    WorkerFailed,
 }
 
 impl Error {
@@ -109,6 +138,22 @@ pub fn coordinate(name: &str, v: f64) -> Result<f64> {
     }
 }
 
+/// Refuses the first value of `rows` (k values a row, row-major) that is not finite or lies
+/// beyond ±[`MAX_COORDINATE`], naming it `name[row, column]`: the check of every (N, K) array
+/// argument of points, joints or perturbations (mm).
+pub fn coordinate_rows(name: &str, rows: &[f64], k: usize) -> Result<()> {
+    match rows.iter().position(|v| !(v.abs() <= MAX_COORDINATE)) {
+        None => Ok(()),
+        Some(i) => Err(bad_coordinate(name, rows, k, i)),
+    }
+}
+
+/// The error of [`coordinate_rows`] for the value `rows[i]`.
+pub fn bad_coordinate(name: &str, rows: &[f64], k: usize, i: usize) -> Error {
+    let rule = format!("must be a finite number within ±{} mm", sci(MAX_COORDINATE));
+    Error::invalid(format!("{name}[{}, {}]", i / k, i % k), rows[i], rule)
+}
+
 /// Result with the crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -118,5 +163,19 @@ pub fn finite(name: &str, v: f64) -> Result<f64> {
         Ok(v)
     } else {
         Err(Error::invalid(name, v, "must be a finite number"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coordinate_rows_names_the_first_bad_value() {
+        assert_eq!(coordinate_rows("points", &[0.0, 1.0, -1e12, 1e12], 2), Ok(()));
+        let e = coordinate_rows("points", &[0.0, 1.0, 2.0, 1e13], 2).unwrap_err();
+        assert_eq!(e.to_string(), "points[1, 1] = 10000000000000: must be a finite number within ±1e12 mm");
+        let e = coordinate_rows("perturbations", &[0.0; 7].iter().copied().chain([f64::NAN]).collect::<Vec<_>>(), 7);
+        assert_eq!(e.unwrap_err().to_string(), "perturbations[1, 0] = NaN: must be a finite number within ±1e12 mm");
     }
 }

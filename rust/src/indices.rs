@@ -6,7 +6,7 @@
 //! λ×n functions use nalgebra's SVD and serve other mechanisms and the tests.
 
 use crate::design::Design;
-use crate::error::{Error, Result};
+use crate::error::{finite, sci, Error, Result, MAX_LENGTH};
 use crate::kinematics::Configuration;
 use nalgebra::DMatrix;
 
@@ -20,6 +20,19 @@ pub enum Norm {
     Frobenius,
 }
 
+impl std::str::FromStr for Norm {
+    type Err = Error;
+
+    /// `"spectral"` (or `"2"`) or `"frobenius"` (or `"fro"`), as the `norm` argument spells them.
+    fn from_str(norm: &str) -> Result<Self> {
+        match norm {
+            "spectral" | "2" => Ok(Norm::Spectral),
+            "frobenius" | "fro" => Ok(Norm::Frobenius),
+            _ => Err(Error::invalid("norm", format!("{norm:?}"), "must be \"spectral\" or \"frobenius\"")),
+        }
+    }
+}
+
 /// LCI = ‖J‖_F ‖J⁻¹‖_F (eq. 23). For a 2×2 matrix ‖J⁻¹‖_F = ‖J‖_F / |det J|, so
 /// LCI = ‖J‖_F² / |det J|; infinite at a singularity. With J = [[1, y/η₁], [1, y/η₂]] that is
 /// (2η₁²η₂² + y²(η₁² + η₂²)) / (|η₁η₂| |y| |η₁ − η₂|), one division (the vector loops pay most
@@ -29,6 +42,26 @@ pub fn lci(d: &Design, q: &Configuration) -> f64 {
     let (e1, e2, y) = (q.eta1(d), q.eta2(d), q.y_p);
     let (a, b) = (e1 * e1, e2 * e2);
     (2.0 * a * b + y * y * (a + b)) / ((e1 * e2).abs() * y.abs() * (e1 - e2).abs())
+}
+
+/// [`lci_eq24`] with its arguments checked, as the Python API takes them: L2, L4 in
+/// (0, [`MAX_LENGTH`]] mm and 0 < |y_P| < min(L2, L4); refused too where y_P is so close to the
+/// singularity at 0 that LCI ~ 1/|y_P| overflows.
+pub fn lci_closed_form(l2: f64, l4: f64, y: f64) -> Result<f64> {
+    for (n, v) in [("L2", l2), ("L4", l4)] {
+        if !(finite(n, v)? > 0.0 && v <= MAX_LENGTH) {
+            return Err(Error::invalid(n, v, format!("must be > 0 and at most {} mm", sci(MAX_LENGTH))));
+        }
+    }
+    let y = finite("y_P", y)?;
+    if !(y != 0.0 && y.abs() < l2.min(l4)) {
+        return Err(Error::invalid("y_P", y, "must satisfy 0 < |y_P| < min(L2, L4)"));
+    }
+    let v = lci_eq24(l2, l4, y);
+    if !v.is_finite() {
+        return Err(Error::invalid("y_P", y, "is too close to the singularity at y_P = 0: LCI overflows"));
+    }
+    Ok(v)
 }
 
 /// Eq. 24: LCI from y_P, L2 and L4 alone (δ₂ = L4² − y², δ₃ = L2² − y²). An independent oracle
@@ -240,6 +273,27 @@ pub fn ler(m: &DMatrix<f64>) -> Vec<(usize, usize, f64)> {
 mod tests {
     use super::*;
     use crate::kinematics::{solve_fk, solve_ik, AssemblyMode};
+
+    #[test]
+    fn norm_parses_its_names_and_aliases() {
+        assert_eq!("spectral".parse::<Norm>(), Ok(Norm::Spectral));
+        assert_eq!("2".parse::<Norm>(), Ok(Norm::Spectral));
+        assert_eq!("frobenius".parse::<Norm>(), Ok(Norm::Frobenius));
+        assert_eq!("fro".parse::<Norm>(), Ok(Norm::Frobenius));
+        let e = "l2".parse::<Norm>().unwrap_err().to_string();
+        assert_eq!(e, r#"norm = "l2": must be "spectral" or "frobenius""#);
+    }
+
+    #[test]
+    fn lci_closed_form_checks_its_arguments() {
+        assert_eq!(lci_closed_form(100.0, 100.0, 50.0), Ok(lci_eq24(100.0, 100.0, 50.0)));
+        let msg = |r: Result<f64>| r.unwrap_err().to_string();
+        assert_eq!(msg(lci_closed_form(0.0, 100.0, 50.0)), "L2 = 0: must be > 0 and at most 1e9 mm");
+        assert_eq!(msg(lci_closed_form(100.0, f64::INFINITY, 50.0)), "L4 = inf: must be a finite number");
+        assert_eq!(msg(lci_closed_form(100.0, 80.0, 80.0)), "y_P = 80: must satisfy 0 < |y_P| < min(L2, L4)");
+        assert_eq!(msg(lci_closed_form(100.0, 80.0, 0.0)), "y_P = 0: must satisfy 0 < |y_P| < min(L2, L4)");
+        assert!(msg(lci_closed_form(100.0, 80.0, 1e-320)).contains("LCI overflows"));
+    }
 
     #[test]
     fn lci_closed_forms_agree() {

@@ -8,6 +8,7 @@
 //! x_A5 = x_P − L3 − L6 − c₁ (eq. 10),  x_B5 = x_P + L5 + L6 + c₂ (eq. 13, x_P1 read as x_P).
 
 use crate::design::Design;
+use crate::error::Error;
 use crate::reason::Reason;
 use crate::trig::atan2;
 
@@ -19,6 +20,19 @@ pub enum AssemblyMode {
     Up,
     /// y_P < 0: the mirror image below the rail.
     Down,
+}
+
+impl std::str::FromStr for AssemblyMode {
+    type Err = Error;
+
+    /// `"up"` or `"down"`, as the `mode` argument spells them.
+    fn from_str(mode: &str) -> Result<Self, Error> {
+        match mode {
+            "up" => Ok(AssemblyMode::Up),
+            "down" => Ok(AssemblyMode::Down),
+            _ => Err(Error::invalid("mode", format!("{mode:?}"), "must be \"up\" or \"down\"")),
+        }
+    }
 }
 
 /// A complete configuration: platform point, slider positions and passive angles.
@@ -97,6 +111,23 @@ pub fn solve_ik(d: &Design, x: f64, y: f64) -> (Configuration, Reason) {
         theta2: atan2(y, -c2),
     };
     (if reason.is_ok() { q } else { Configuration::NAN }, reason)
+}
+
+/// The configuration at (0, y) on the working branch, without joint limits (a singular or
+/// out-of-range pose is allowed); `Err` with the reach bits when a limb cannot reach height y.
+///
+/// Everything but the rods' coordinates (J_Q, J_X, J, the indices, the singularity class, the
+/// rods' distance) is independent of x_P, the mechanism translating along the rail: taken at
+/// x_P = 0 they are the workspace rows' values to the bit, and a large x_P cannot round them
+/// away. The scalar and the batch bindings take their configuration here.
+#[inline]
+pub fn local(d: &Design, y: f64) -> Result<Configuration, Reason> {
+    let (q, reach) = solve_ik(d, 0.0, y);
+    if reach.is_ok() {
+        Ok(q)
+    } else {
+        Err(reach)
+    }
 }
 
 /// The reach bits of eqs. 10 and 13 at height y: |y| > L2 or |y| > L4 leaves a limb short.
@@ -209,6 +240,27 @@ mod tests {
                 assert!((j[r][c] - fd[r][c]).abs() < 1e-7, "{j:?} {fd:?}");
             }
         }
+    }
+
+    #[test]
+    fn local_is_ik_at_x_zero_and_refuses_an_unreachable_height() {
+        let d = Design::with_lengths(220.0, 90.0, 15.0, 120.0, 25.0, 7.0, 4.0, [0, 0]).unwrap();
+        let q = local(&d, 60.0).unwrap();
+        assert_eq!(q, solve_ik(&d, 0.0, 60.0).0);
+        // J and the indices do not depend on x_P: the same at (0, y) as at (x, y).
+        let (far, _) = solve_ik(&d, 140.0, 60.0);
+        assert_eq!(jacobian(&d, &q), jacobian(&d, &far));
+        // Above L2 = 90 limb A is short; above L4 = 120 both are.
+        assert_eq!(local(&d, 100.0), Err(Reason::REACH_A));
+        assert_eq!(local(&d, -130.0), Err(Reason::REACH_A | Reason::REACH_B));
+    }
+
+    #[test]
+    fn mode_parses_its_two_names_only() {
+        assert_eq!("up".parse::<AssemblyMode>(), Ok(AssemblyMode::Up));
+        assert_eq!("down".parse::<AssemblyMode>(), Ok(AssemblyMode::Down));
+        let e = "Up".parse::<AssemblyMode>().unwrap_err();
+        assert_eq!(e.to_string(), r#"mode = "Up": must be "up" or "down""#);
     }
 
     #[test]

@@ -1018,7 +1018,7 @@ fn exact_workspace_of(py: Python<'_>, design: &PyDesign, y_max: Option<f64>) -> 
         }
     }
     let d = design.inner;
-    Ok(py.detach(|| exact_workspace(&d, y_max)).map(|w| ((w.y_range[0], w.y_range[1]), w.area)))
+    Ok(py.detach(|| exact_workspace(&d, y_max))?.map(|w| ((w.y_range[0], w.y_range[1]), w.area)))
 }
 
 /// The names of the bits set in a reason code.

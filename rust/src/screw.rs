@@ -38,6 +38,19 @@ pub enum Kind {
     Wrench,
 }
 
+impl std::str::FromStr for Kind {
+    type Err = Error;
+
+    /// `"twist"` or `"wrench"`, as the `kind` argument spells them.
+    fn from_str(kind: &str) -> Result<Self> {
+        match kind {
+            "twist" => Ok(Kind::Twist),
+            "wrench" => Ok(Kind::Wrench),
+            _ => Err(Error::invalid("kind", format!("{kind:?}"), "must be \"twist\" or \"wrench\"")),
+        }
+    }
+}
+
 /// `$₁ ∘ $₂ = s₁ · s₀₂ + s₂ · s₀₁`.
 pub fn reciprocal_product(a: &Screw, b: &Screw) -> f64 {
     a[0] * b[3] + a[1] * b[4] + a[2] * b[5] + b[0] * a[3] + b[1] * a[4] + b[2] * a[5]
@@ -309,6 +322,13 @@ mod tests {
     use super::*;
 
     const TX: Screw = [0., 0., 0., 1., 0., 0.];
+
+    #[test]
+    fn kind_parses_its_two_names_only() {
+        assert_eq!("twist".parse::<Kind>(), Ok(Kind::Twist));
+        assert_eq!("wrench".parse::<Kind>(), Ok(Kind::Wrench));
+        assert_eq!("force".parse::<Kind>().unwrap_err().to_string(), r#"kind = "force": must be "twist" or "wrench""#);
+    }
     const TY: Screw = [0., 0., 0., 0., 1., 0.];
 
     /// A revolute joint about Z through (x, y): [e_z; r × e_z] (eq. 4).

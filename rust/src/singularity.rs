@@ -3,6 +3,8 @@
 //!
 //! det J_Q = η₁η₂ and det J_X = y(η₁ − η₂), with η₁ = L2 cos θ1 and η₂ = L4 cos θ2 (eqs. 10, 13).
 
+use crate::error::{finite, sci, Error, Result, MAX_LENGTH};
+
 /// The singularity class of a configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SingularityType {
@@ -44,6 +46,28 @@ pub struct Singularity {
     /// |cos θ2| (type I), |sin θ1|, |sin θ2| and |η₁ − η₂| / (L2 + L4) (type II); the nearest
     /// singularity is reached when it is 0.
     pub margin: f64,
+}
+
+/// Refuses a tolerance of [`classify`] that is not a finite number ≥ 0.
+pub fn check_tol(tol: f64) -> Result<f64> {
+    if finite("tol", tol)? >= 0.0 {
+        Ok(tol)
+    } else {
+        Err(Error::invalid("tol", tol, "must be >= 0"))
+    }
+}
+
+/// [`classify`] with its arguments checked, as the Python API takes them: L2, L4 in
+/// [0, [`MAX_LENGTH`]] mm, finite angles, [`check_tol`].
+pub fn classify_checked(l2: f64, l4: f64, theta1: f64, theta2: f64, tol: f64) -> Result<Singularity> {
+    for (n, v) in [("L2", l2), ("L4", l4)] {
+        if !(finite(n, v)? >= 0.0 && v <= MAX_LENGTH) {
+            return Err(Error::invalid(n, v, format!("must be between 0 and {} mm", sci(MAX_LENGTH))));
+        }
+    }
+    finite("theta1", theta1)?;
+    finite("theta2", theta2)?;
+    Ok(classify(l2, l4, theta1, theta2, check_tol(tol)?))
 }
 
 /// Classifies a configuration given by the rod lengths and angles (L2 or L4 may be 0, for
@@ -113,6 +137,18 @@ mod tests {
     use std::f64::consts::{FRAC_PI_2, PI};
 
     const T: f64 = 1e-9;
+
+    #[test]
+    fn classify_checked_refuses_bad_arguments() {
+        let ok = classify_checked(100.0, 0.0, 1.0, 2.0, T).unwrap();
+        assert_eq!(ok, classify(100.0, 0.0, 1.0, 2.0, T));
+        let msg = |r: Result<Singularity>| r.unwrap_err().to_string();
+        assert_eq!(msg(classify_checked(-1.0, 1.0, 1.0, 2.0, T)), "L2 = -1: must be between 0 and 1e9 mm");
+        assert_eq!(msg(classify_checked(1.0, 2e9, 1.0, 2.0, T)), "L4 = 2000000000: must be between 0 and 1e9 mm");
+        assert_eq!(msg(classify_checked(1.0, 1.0, f64::NAN, 2.0, T)), "theta1 = NaN: must be a finite number");
+        assert_eq!(msg(classify_checked(1.0, 1.0, 1.0, 2.0, -1e-9)), "tol = -1e-9: must be >= 0");
+        assert_eq!(check_tol(0.0), Ok(0.0));
+    }
 
     #[test]
     fn each_case_of_fig9() {

@@ -30,6 +30,19 @@ pub enum Path {
     Nodes,
 }
 
+impl std::str::FromStr for Path {
+    type Err = Error;
+
+    /// `"rows"` or `"nodes"`, as the `path` argument spells them.
+    fn from_str(path: &str) -> Result<Self> {
+        match path {
+            "rows" => Ok(Path::Rows),
+            "nodes" => Ok(Path::Nodes),
+            _ => Err(Error::invalid("path", format!("{path:?}"), "must be \"rows\" or \"nodes\"")),
+        }
+    }
+}
+
 /// The names of the per-node map fields, in [`WorkspaceMap::fields`] order.
 pub const MAP_FIELDS: [&str; 13] = [
     "x_A5",
@@ -689,7 +702,19 @@ fn row_interval(d: &Design, y: f64) -> Option<(f64, f64)> {
 /// by adaptive Simpson over the row widths. `None` when no row is feasible. Assumes the set of
 /// feasible heights is one interval (true for the 2-PPa: every constraint is monotone or convex
 /// in y on the working branch); checked on a 4096-row scan, and refused otherwise.
-pub fn exact_workspace(d: &Design, y_max: Option<f64>) -> Option<ExactWorkspace> {
+///
+/// `y_max`, when given, must be a finite number > 0 mm.
+pub fn exact_workspace(d: &Design, y_max: Option<f64>) -> Result<Option<ExactWorkspace>> {
+    if let Some(y) = y_max {
+        if !(crate::error::finite("y_max", y)? > 0.0) {
+            return Err(Error::invalid("y_max", y, "must be > 0 mm"));
+        }
+    }
+    Ok(exact_within(d, y_max))
+}
+
+/// [`exact_workspace`] once `y_max` is checked.
+fn exact_within(d: &Design, y_max: Option<f64>) -> Option<ExactWorkspace> {
     let top = y_max.unwrap_or(f64::INFINITY).min(d.l2.min(d.l4));
     if !(top > 0.0) {
         return None;
@@ -770,6 +795,24 @@ fn simpson_step(
 mod tests {
     use super::*;
     use crate::cancel::NEVER;
+
+    #[test]
+    fn path_parses_its_two_names_only() {
+        assert_eq!("rows".parse::<Path>(), Ok(Path::Rows));
+        assert_eq!("nodes".parse::<Path>(), Ok(Path::Nodes));
+        assert_eq!("cols".parse::<Path>().unwrap_err().to_string(), r#"path = "cols": must be "rows" or "nodes""#);
+    }
+
+    #[test]
+    fn exact_workspace_refuses_a_bad_y_max() {
+        let d = Design::paper();
+        assert_eq!(exact_workspace(&d, Some(0.0)).unwrap_err().to_string(), "y_max = 0: must be > 0 mm");
+        assert_eq!(
+            exact_workspace(&d, Some(f64::NAN)).unwrap_err().to_string(),
+            "y_max = NaN: must be a finite number"
+        );
+        assert!(exact_workspace(&d, Some(95.0)).unwrap().is_some());
+    }
 
     fn designs() -> Vec<Design> {
         // Coplanar limbs with L6 = 3 mm: the inner rods come within 2·L6·y/L2 of each other, so
@@ -925,10 +968,10 @@ mod tests {
     #[test]
     fn exact_prototype_workspace() {
         let d = Design::paper();
-        let w = exact_workspace(&d, None).unwrap();
+        let w = exact_workspace(&d, None).unwrap().unwrap();
         assert!((w.y_range[0] - 66.1438).abs() < 5e-5 && (w.y_range[1] - 97.4359).abs() < 5e-5, "{w:?}");
         assert!((w.area - 1251.10).abs() < 5e-3, "{}", w.area);
-        let capped = exact_workspace(&d, Some(95.0)).unwrap();
+        let capped = exact_workspace(&d, Some(95.0)).unwrap().unwrap();
         assert!((capped.area - 1017.83).abs() < 5e-3, "{}", capped.area);
     }
 
@@ -954,7 +997,7 @@ mod tests {
     fn the_exact_area_of_a_kilometre_design_is_quick_and_finite() {
         // An absolute quadrature tolerance once made this recurse 2^40 times.
         let d = Design::with_lengths(9.9e8, 9.9e8, 1.5, 9.9e8, 1.5, -1.5, 280.0, [0, 1]).unwrap();
-        let w = exact_workspace(&d, None).unwrap();
+        let w = exact_workspace(&d, None).unwrap().unwrap();
         assert!(w.area.is_finite() && w.area > 0.0);
     }
 }

@@ -135,6 +135,26 @@ pub enum Source {
     Param(usize, Param),
 }
 
+/// Names the error sources of `m` (the columns of its error Jacobian): each a combination
+/// `(uniform source index, weight)` of its uniform sources ([`sources`]). Refused, `m`
+/// unchanged, unless every index names a uniform source and every weight is finite, and there
+/// are at most [`MAX_SOURCES`].
+pub fn set_error_sources(m: &mut Mechanism, es: Vec<(String, Vec<(usize, f64)>)>) -> crate::error::Result<()> {
+    use crate::error::Error;
+    let n = sources(m).len();
+    for (name, terms) in &es {
+        if let Some((k, _)) = terms.iter().find(|(k, w)| *k >= n || !w.is_finite()) {
+            let rule = format!("must combine the {n} uniform sources with finite weights");
+            return Err(Error::invalid(format!("error_sources[{name:?}]"), *k, rule));
+        }
+    }
+    if es.len() > MAX_SOURCES {
+        return Err(Error::invalid("error_sources", es.len(), format!("at most {MAX_SOURCES}")));
+    }
+    m.error_sources = es;
+    Ok(())
+}
+
 /// The uniform sources, in order: both actuators, then per limb its locked joint and its
 /// parameters.
 pub fn sources(m: &Mechanism) -> Vec<Source> {

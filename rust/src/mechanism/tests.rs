@@ -4,7 +4,9 @@
 // Index loops read as the matrices they compare.
 #![allow(clippy::needless_range_loop)]
 
-use super::analysis::{check, error_indices, error_jacobian, jacobians, perturbed, sources, MAX_SOURCES};
+use super::analysis::{
+    check, error_indices, error_jacobian, jacobians, perturbed, set_error_sources, sources, MAX_SOURCES,
+};
 use super::model::{Joint, JointKind, Limb, Mechanism};
 use super::solve::{fk_all, fk_newton, ik, State};
 use super::workspace::{global_indices, search};
@@ -129,6 +131,10 @@ fn workspace_reasons_and_global_indices_equal_the_closed_forms() {
     let d = Design::paper();
     let m = Mechanism::from_design(&d);
     let o = workspace::global_indices(&d, &Grid::paper(), Norm::Spectral, Path::Nodes, &NEVER).unwrap();
+    for bad in [-0.1, 1.5, f64::NAN] {
+        let e = global_indices(&m, &Grid::paper(), Norm::Spectral, Path::Nodes, bad, &NEVER).unwrap_err();
+        assert!(e.to_string().starts_with("min_margin = "), "{e}");
+    }
     for path in [Path::Nodes, Path::Rows] {
         let gi = global_indices(&m, &Grid::paper(), Norm::Spectral, path, 0.0, &NEVER).unwrap();
         assert_eq!(gi.conditioned, gi.poses);
@@ -415,4 +421,22 @@ fn r_limb_margins_are_the_elbow_and_slider_sines() {
     }
     // Both RRR elbows reach the point; the RPP has one root, on one branch.
     assert_eq!(checked, 3);
+}
+
+#[test]
+fn error_sources_must_combine_uniform_sources_with_finite_weights() {
+    let mut m = Mechanism::from_design(&Design::paper());
+    let n = sources(&m).len();
+    let before = m.error_sources.clone();
+    let e = set_error_sources(&mut m, vec![("a".into(), vec![(n, 1.0)])]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!("error_sources[\"a\"] = {n}: must combine the {n} uniform sources with finite weights")
+    );
+    assert!(set_error_sources(&mut m, vec![("a".into(), vec![(0, f64::NAN)])]).is_err());
+    let many = (0..=MAX_SOURCES).map(|i| (format!("s{i}"), vec![(0, 1.0)])).collect();
+    assert!(set_error_sources(&mut m, many).unwrap_err().to_string().starts_with("error_sources = 33: at most 32"));
+    assert_eq!(m.error_sources, before, "a refused list leaves the mechanism as it was");
+    set_error_sources(&mut m, vec![("x".into(), vec![(0, 1.0), (1, -1.0)])]).unwrap();
+    assert_eq!(m.error_sources.len(), 1);
 }

@@ -204,7 +204,7 @@ impl Partial {
 /// means are taken over the workspace nodes whose singularity margin is at least `min_margin`
 /// (0: every workspace node, as the paper's eqs. 35–37; a workspace that contains a
 /// singularity then has unbounded means, which is the truth about it). Stops early with
-/// [`crate::Error::Interrupted`] once `cancel` is set.
+/// [`crate::Error::Interrupted`] once `cancel` is set; refuses a `min_margin` outside [0, 1].
 pub fn global_indices(
     m: &Mechanism,
     g: &Grid,
@@ -213,6 +213,9 @@ pub fn global_indices(
     min_margin: f64,
     cancel: &Cancel,
 ) -> Result<MechanismGlobal> {
+    if !(crate::error::finite("min_margin", min_margin)? >= 0.0 && min_margin <= 1.0) {
+        return Err(crate::error::Error::invalid("min_margin", min_margin, "must lie in [0, 1]"));
+    }
     let partials: Vec<Partial> = (0..g.ny)
         .into_par_iter()
         .map(|j| {
