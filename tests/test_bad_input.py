@@ -78,6 +78,43 @@ def test_the_extension_itself_refuses_what_the_wrapper_would_convert() -> None:
         _core.fk_batch(PAPER, [[1.0, 2.0]])
 
 
+def test_every_array_reader_refuses_a_coordinate_beyond_1e12_mm() -> None:
+    # One reader of (N, K) rows checks every array of points, joints or perturbations alike:
+    # finite and within ±1e12 mm, named by row and column. The copying readers (the general
+    # engine's batch IK, the Monte-Carlo FK) once checked finiteness only.
+    far = np.array([[50.0, 10.0], [60.0, 1e13]])
+    near = np.full((2, 2), 50.0)
+    mech = _core.Mechanism.from_design(PAPER)
+    k = len(mech.uniform_source_names)
+    deltas = np.zeros((2, k))
+    deltas[1, k - 1] = -1e13
+    perturbations = np.zeros((2, 7))
+    perturbations[0, 3] = 1e13
+    calls = [
+        ("points[1, 1]", lambda: _core.ik_batch(PAPER, far)),
+        ("points[1, 1]", lambda: _core.jacobians_batch(PAPER, far)),
+        ("points[1, 1]", lambda: _core.mechanism_ik_batch(mech, far)),
+        ("joints[1, 1]", lambda: _core.fk_perturbed(PAPER, far, np.zeros((2, 7)))),
+        ("perturbations[0, 3]", lambda: _core.fk_perturbed(PAPER, near, perturbations)),
+        (f"deltas[1, {k - 1}]", lambda: _core.mechanism_fk_perturbed(mech, 110.0, 90.0, deltas)),
+    ]
+    for name, call in calls:
+        with pytest.raises(ValueError) as e:
+            call()
+        assert str(e.value).startswith(f"{name} = "), str(e.value)
+        assert str(e.value).endswith(": must be a finite number within ±1e12 mm"), str(e.value)
+    # 1e12 itself is a coordinate (a result or an infeasible row, not an error).
+    edge = np.array([[1e12, 10.0]])
+    assert _core.mechanism_ik_batch(mech, edge)[1].shape == (1,)
+    # And the same type and shape rules, with the same words, whatever K is.
+    with pytest.raises(TypeError, match=r"perturbations must be a float64 ndarray of shape \(N, 7\), got"):
+        _core.fk_perturbed(PAPER, near, np.zeros((2, 7), dtype=np.float32))
+    with pytest.raises(TypeError, match="deltas must be C-contiguous"):
+        _core.mechanism_fk_perturbed(mech, 110.0, 90.0, np.asfortranarray(np.zeros((2, k))))
+    with pytest.raises(ValueError, match="points is empty"):
+        _core.mechanism_ik_batch(mech, np.zeros((0, 2)))
+
+
 def test_memory_order_and_integer_input_are_converted() -> None:
     pts = np.array([[110, 90], [97, 80], [120, 85]])
     c = p2t.ik_batch(PAPER, pts.astype(float))

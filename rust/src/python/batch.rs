@@ -7,14 +7,15 @@
 //! do not apply, as in the scalar calls), [`Reason::SINGULAR`] where the quantity is undefined.
 //! Long batches release the GIL and run on rayon; Ctrl-C interrupts them.
 
-use super::{empty, interruptible, norm_arg, pairs_array, PyDesign, PARALLEL_THRESHOLD};
+use super::args::{contiguous, empty, rows_array};
+use super::design::PyDesign;
+use super::interrupt::{interruptible, PARALLEL_THRESHOLD};
 use crate::batch::CHUNK;
 use crate::cancel::Cancel;
 use crate::constraints::{eq22_distance, interference_distance, rods};
-use crate::design::Design;
-use crate::error::{finite, sci, Error, MAX_COORDINATE};
-use crate::indices::{error_jacobian, lci, ErrorIndices};
-use crate::kinematics::{jacobian, jq_jx, solve_ik, Configuration};
+use crate::error::{coordinate_rows, Error};
+use crate::indices::{error_jacobian, lci, ErrorIndices, Norm};
+use crate::kinematics::{jacobian, jq_jx, local, solve_ik};
 use crate::reason::Reason;
 use crate::singularity::{classify, SingularityType};
 use numpy::{PyArrayDyn, PyArrayMethods};
@@ -25,17 +26,6 @@ use rayon::prelude::*;
 /// The kinds of `singularity_batch`'s kind codes, by code.
 const KINDS: [SingularityType; 4] =
     [SingularityType::None, SingularityType::TypeI, SingularityType::TypeII, SingularityType::Combined];
-
-/// The configuration at (0, y_P), as the scalar bindings' `local_configuration` takes it: every
-/// quantity here but the rods' coordinates is independent of x_P (the mechanism translates).
-fn local(d: &Design, y: f64) -> Result<Configuration, Reason> {
-    let (q, reach) = solve_ik(d, 0.0, y);
-    if reach.is_ok() {
-        Ok(q)
-    } else {
-        Err(reach)
-    }
-}
 
 /// Err(SINGULAR) unless every value is finite.
 fn defined<const K: usize>(v: [f64; K]) -> Result<[f64; K], Reason> {
@@ -61,14 +51,11 @@ fn per_pose<'py, const K: usize>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let widths: Vec<usize> = shapes.iter().map(|s| s.iter().product()).collect();
     assert_eq!(widths.iter().sum::<usize>(), K, "the fields' sizes add up to K");
-    let arr = pairs_array("points", points)?;
-    let ro = arr.try_readonly().map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("points: {e}")))?;
-    let flat = ro.as_slice().map_err(|_| pyo3::exceptions::PyTypeError::new_err("points must be C-contiguous"))?;
+    let arr = rows_array("points", points, 2, false)?;
+    let ro = arr.try_readonly().map_err(|e| Error::BadArgument(format!("points: {e}")))?;
+    let flat = ro.as_slice().map_err(|_| contiguous("points"))?;
     // Checked before any work, as the scalar calls check their point first.
-    if let Some(k) = flat.iter().position(|v| !(v.abs() <= MAX_COORDINATE)) {
-        let rule = format!("must be a finite number within ±{} mm", sci(MAX_COORDINATE));
-        return Err(Error::invalid(format!("points[{}, {}]", k / 2, k % 2), flat[k], rule).into());
-    }
+    coordinate_rows("points", flat, 2)?;
     let n = flat.len() / 2;
     let (what, bytes) = (format!("the outputs of a batch of {n} points"), n as u64 * (8 * K as u64 + 4));
     let fields: Vec<Bound<'py, PyArrayDyn<f64>>> = shapes
@@ -140,7 +127,7 @@ fn fill<const K: usize>(
 /// (J_Q, J_X, J), each (N, 2, 2), and the reason (N,) uint32; SINGULAR where J is undefined
 /// (type I), as `jacobians` raises there.
 #[pyfunction]
-fn jacobians_batch<'py>(
+pub(crate) fn jacobians_batch<'py>(
     py: Python<'py>,
     design: &PyDesign,
     points: &Bound<'py, PyAny>,
@@ -160,14 +147,18 @@ fn jacobians_batch<'py>(
 
 /// (LCI (N,), reason (N,)); SINGULAR where LCI is infinite, as `local_condition_index` raises.
 #[pyfunction]
-fn lci_batch<'py>(py: Python<'py>, design: &PyDesign, points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+pub(crate) fn lci_batch<'py>(
+    py: Python<'py>,
+    design: &PyDesign,
+    points: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyTuple>> {
     let d = design.inner;
     per_pose(py, points, &[&[]], |_, y| defined([lci(&d, &local(&d, y)?)]))
 }
 
 /// (J_E (N, 2, 7), reason (N,)); SINGULAR at a type-II singularity, as `error_jacobian_at` raises.
 #[pyfunction]
-fn error_jacobian_batch<'py>(
+pub(crate) fn error_jacobian_batch<'py>(
     py: Python<'py>,
     design: &PyDesign,
     points: &Bound<'py, PyAny>,
@@ -182,13 +173,13 @@ fn error_jacobian_batch<'py>(
 /// where LECI is infinite, as `error_indices_at` raises.
 #[pyfunction]
 #[pyo3(signature = (design, points, norm="spectral"))]
-fn error_indices_batch<'py>(
+pub(crate) fn error_indices_batch<'py>(
     py: Python<'py>,
     design: &PyDesign,
     points: &Bound<'py, PyAny>,
     norm: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let (d, n) = (design.inner, norm_arg(norm)?);
+    let (d, n) = (design.inner, norm.parse::<Norm>()?);
     per_pose(py, points, &[&[] as &[usize]; 7], |_, y| {
         let e = ErrorIndices::at(&d, &local(&d, y)?, n);
         if !e.leci.is_finite() {
@@ -204,15 +195,13 @@ fn error_indices_batch<'py>(
 /// wrapper turns them into strings. A singular pose is a value here, not a failure.
 #[pyfunction]
 #[pyo3(signature = (design, points, tol=1e-9))]
-fn singularity_batch<'py>(
+pub(crate) fn singularity_batch<'py>(
     py: Python<'py>,
     design: &PyDesign,
     points: &Bound<'py, PyAny>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    if !(finite("tol", tol)? >= 0.0) {
-        return Err(Error::invalid("tol", tol, "must be >= 0").into());
-    }
+    let tol = crate::singularity::check_tol(tol)?;
     let d = design.inner;
     per_pose(py, points, &[&[] as &[usize]; 5], |_, y| {
         let q = local(&d, y)?;
@@ -226,7 +215,7 @@ fn singularity_batch<'py>(
 /// (distance, eq22, reason), each (N,), and the rods (N, 2, 3, 2, 2) before the reason, mm:
 /// the distances at (0, y_P) as `interference`, the rods at (x_P, y_P) as `rod_segments`.
 #[pyfunction]
-fn rod_clearance_batch<'py>(
+pub(crate) fn rod_clearance_batch<'py>(
     py: Python<'py>,
     design: &PyDesign,
     points: &Bound<'py, PyAny>,
@@ -245,15 +234,7 @@ fn rod_clearance_batch<'py>(
     })
 }
 
-/// Adds the batch functions and their constants to `_core`.
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(jacobians_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(lci_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(error_jacobian_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(error_indices_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(singularity_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(rod_clearance_batch, m)?)?;
-    m.add("SINGULARITY_KINDS", KINDS.map(SingularityType::name).to_vec())?;
-    m.add("SINGULAR_BIT", Reason::SINGULAR.0)?;
-    Ok(())
+/// Adds `SINGULARITY_KINDS` to `_core` (`SINGULAR_BIT` is a constant of the module itself).
+pub(super) fn constants(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("SINGULARITY_KINDS", KINDS.map(SingularityType::name).to_vec())
 }

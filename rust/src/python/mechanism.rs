@@ -2,17 +2,21 @@
 //! built from plain tuples (the Python module `planar2t.mechanism` turns its description into
 //! them) and thin functions that convert, release the GIL for grids and batches, and return.
 
-use super::{norm_arg, pairs, path_arg, point, PyDesign, PyGrid, UnreachableError};
+use super::args::{point, pose, rows, rows_flat};
+use super::design::{PyDesign, PyGrid};
+use super::interrupt::interruptible_result;
 use crate::error::{finite, Error};
+use crate::indices::Norm;
 use crate::mechanism::analysis::{
-    self, actuators, check, describe, error_jacobian, jacobians, perturbed, source_names, sources, MAX_SOURCES, REASONS,
+    actuators, check, describe, error_jacobian, jacobians, perturbed, set_error_sources, source_names, sources,
+    MAX_SOURCES, REASONS,
 };
 use crate::mechanism::solve::{fk_all, fk_newton, ik, State};
-use crate::mechanism::workspace::{global_indices, search, FIELDS, SINGULARITY_MARGIN};
+use crate::mechanism::workspace::{global_indices, search, FIELDS};
 use crate::mechanism::{Joint, JointKind, Limb, Mechanism};
 use crate::reason::Reason;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use crate::workspace::Path;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -37,9 +41,8 @@ fn joint(who: &str, k: usize, j: JointArgs) -> PyResult<Joint> {
         "R" => JointKind::R,
         "Pa" => JointKind::Pa { rod: a, half_bar: b },
         other => {
-            return Err(PyValueError::new_err(format!(
-                "{who}.joints[{k}].type = {other:?}: must be \"P\", \"R\" or \"Pa\""
-            )))
+            let rule = "must be \"P\", \"R\" or \"Pa\"";
+            return Err(Error::invalid(format!("{who}.joints[{k}].type"), format!("{other:?}"), rule).into());
         }
     };
     Ok(Joint { kind, offset: [offset.0, offset.1], range: [range.0, range.1] })
@@ -65,31 +68,15 @@ impl PyMechanism {
     #[pyo3(signature = (name, limbs, rod_diameter=4.0, error_sources=None))]
     fn new(name: String, limbs: Vec<LimbArgs>, rod_diameter: f64, error_sources: Option<SourceArgs>) -> PyResult<Self> {
         if limbs.len() != 2 {
-            return Err(PyValueError::new_err(format!(
-                "limbs: {} given, a mechanism has two limbs (A and B)",
-                limbs.len()
-            )));
+            let n = limbs.len();
+            return Err(Error::BadArgument(format!("limbs: {n} given, a mechanism has two limbs (A and B)")).into());
         }
         let mut it = limbs.into_iter();
         let a = limb(0, it.next().expect("two limbs"))?;
         let b = limb(1, it.next().expect("two limbs"))?;
         let mut m = Mechanism::new(name, [a, b], rod_diameter)?;
         if let Some(es) = error_sources {
-            let n = sources(&m).len();
-            for (name, terms) in &es {
-                if let Some((k, _)) = terms.iter().find(|(k, w)| *k >= n || !w.is_finite()) {
-                    return Err(Error::invalid(
-                        format!("error_sources[{name:?}]"),
-                        *k,
-                        format!("must combine the {n} uniform sources with finite weights"),
-                    )
-                    .into());
-                }
-            }
-            if es.len() > MAX_SOURCES {
-                return Err(Error::invalid("error_sources", es.len(), format!("at most {MAX_SOURCES}")).into());
-            }
-            m.error_sources = es;
+            set_error_sources(&mut m, es)?;
         }
         Ok(PyMechanism { inner: m })
     }
@@ -156,10 +143,6 @@ impl PyMechanism {
     }
 }
 
-fn unreachable(what: String, r: Reason) -> PyErr {
-    UnreachableError::new_err((format!("{what} is unreachable: {}", describe(r)), r.0))
-}
-
 fn state_tuple(m: &Mechanism, s: &State) -> StateTuple {
     let n = |i: usize| m.limbs[i].joints.len();
     ((s.x[0], s.x[1]), s.q[0][..n(0)].to_vec(), s.q[1][..n(1)].to_vec())
@@ -167,14 +150,13 @@ fn state_tuple(m: &Mechanism, s: &State) -> StateTuple {
 
 fn solved(m: &Mechanism, x: f64, y: f64) -> PyResult<State> {
     let (x, y) = point(x, y)?;
-    ik(m, [x, y], None)
-        .map_err(|r| unreachable(format!("(x_P, y_P) = ({}, {})", crate::error::num(x), crate::error::num(y)), r))
+    Ok(ik(m, [x, y], None).map_err(|reason| Error::MechanismUnreachable { what: pose(x, y), reason })?)
 }
 
 /// Inverse kinematics on the working branches: (joints of A, joints of B, reason). Raises
 /// UnreachableError when a limb has no root; `reason` holds the limits the pose violates.
 #[pyfunction]
-fn mechanism_ik(mech: &PyMechanism, x_P: f64, y_P: f64) -> PyResult<(Vec<f64>, Vec<f64>, u32)> {
+pub(crate) fn mechanism_ik(mech: &PyMechanism, x_P: f64, y_P: f64) -> PyResult<(Vec<f64>, Vec<f64>, u32)> {
     let m = &mech.inner;
     let s = solved(m, x_P, y_P)?;
     let (_, a, b) = state_tuple(m, &s);
@@ -184,7 +166,7 @@ fn mechanism_ik(mech: &PyMechanism, x_P: f64, y_P: f64) -> PyResult<(Vec<f64>, V
 /// Every assembly for the actuated joints (q_A, q_B), highest y_P first: a list of
 /// ((x_P, y_P), joints of A, joints of B); empty when none.
 #[pyfunction]
-fn mechanism_fk(mech: &PyMechanism, q_A: f64, q_B: f64) -> PyResult<Vec<StateTuple>> {
+pub(crate) fn mechanism_fk(mech: &PyMechanism, q_A: f64, q_B: f64) -> PyResult<Vec<StateTuple>> {
     let m = &mech.inner;
     let act = [finite("q_A", q_A)?, finite("q_B", q_B)?];
     Ok(fk_all(m, act).iter().map(|s| state_tuple(m, s)).collect())
@@ -193,7 +175,12 @@ fn mechanism_fk(mech: &PyMechanism, q_A: f64, q_B: f64) -> PyResult<Vec<StateTup
 /// The Jacobians at a platform point (working branches): a dict of J_Q (diagonal), J_X, J,
 /// LCI and the singularity margins.
 #[pyfunction]
-fn mechanism_jacobians<'py>(py: Python<'py>, mech: &PyMechanism, x_P: f64, y_P: f64) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn mechanism_jacobians<'py>(
+    py: Python<'py>,
+    mech: &PyMechanism,
+    x_P: f64,
+    y_P: f64,
+) -> PyResult<Bound<'py, PyDict>> {
     let m = &mech.inner;
     let s = solved(m, x_P, y_P)?;
     let j = jacobians(m, &s);
@@ -210,7 +197,7 @@ fn mechanism_jacobians<'py>(py: Python<'py>, mech: &PyMechanism, x_P: f64, y_P: 
 
 /// The error Jacobian J_E (2 × sources, rows Tx, Ty) at a platform point.
 #[pyfunction]
-fn mechanism_error_jacobian<'py>(
+pub(crate) fn mechanism_error_jacobian<'py>(
     py: Python<'py>,
     mech: &PyMechanism,
     x_P: f64,
@@ -219,12 +206,9 @@ fn mechanism_error_jacobian<'py>(
     let m = &mech.inner;
     let s = solved(m, x_P, y_P)?;
     let mut je = [[0.0; MAX_SOURCES]; 2];
-    let n = error_jacobian(m, &s, &mut je).ok_or_else(|| {
-        Error::invalid(
-            "(x_P, y_P)",
-            format!("({x_P}, {y_P})"),
-            "is a type-II singularity: the error model has no inverse there",
-        )
+    let n = error_jacobian(m, &s, &mut je).ok_or_else(|| Error::Singular {
+        what: pose(x_P, y_P),
+        why: "a type-II singularity: the error model has no inverse there".into(),
     })?;
     let flat: Vec<f64> = je.iter().flat_map(|r| r[..n].iter().copied()).collect();
     flat.into_pyarray(py).reshape([2, n])
@@ -234,7 +218,7 @@ fn mechanism_error_jacobian<'py>(
 /// mm): FK by Newton from the nominal state at (x_P, y_P), the actuators shifted by their
 /// sources. Returns (points (N, 2), ok (N,)); NaN where Newton fails. Releases the GIL.
 #[pyfunction]
-fn mechanism_fk_perturbed<'py>(
+pub(crate) fn mechanism_fk_perturbed<'py>(
     py: Python<'py>,
     mech: &PyMechanism,
     x_P: f64,
@@ -244,22 +228,10 @@ fn mechanism_fk_perturbed<'py>(
     let m = &mech.inner;
     let s = solved(m, x_P, y_P)?;
     let k = sources(m).len();
-    let arr = deltas
-        .cast::<PyArray2<f64>>()
-        .map_err(|_| PyTypeError::new_err(format!("deltas must be a float64 ndarray of shape (N, {k})")))?;
-    let ro = arr.readonly();
-    if ro.shape()[1] != k {
-        return Err(PyValueError::new_err(format!("deltas must have shape (N, {k}), got {:?}", ro.shape())));
-    }
     // Copied once: the array must not change while the GIL is released (rust-numpy #497).
-    let rows: Vec<Vec<f64>> = ro.as_array().rows().into_iter().map(|r| r.to_vec()).collect();
-    if let Some((i, j)) =
-        rows.iter().enumerate().find_map(|(i, r)| r.iter().position(|v| !v.is_finite()).map(|j| (i, j)))
-    {
-        return Err(PyValueError::new_err(format!("deltas[{i}, {j}] = {}: must be finite", rows[i][j])));
-    }
+    let flat = rows_flat("deltas", deltas, k)?;
     let out: Vec<Option<[f64; 2]>> = py.detach(|| {
-        rows.par_iter()
+        flat.par_chunks_exact(k)
             .map(|d| {
                 let (pm, act) = perturbed(m, d);
                 let mut start = s;
@@ -278,13 +250,13 @@ fn mechanism_fk_perturbed<'py>(
 /// Batch IK on an (N, 2) array: actuated joints (N, 2) and reason codes (N,); NaN where a
 /// limb has no root or a limit fails. Releases the GIL.
 #[pyfunction]
-fn mechanism_ik_batch<'py>(
+pub(crate) fn mechanism_ik_batch<'py>(
     py: Python<'py>,
     mech: &PyMechanism,
     points: &Bound<'py, PyAny>,
 ) -> PyResult<PointsAndCodes<'py>> {
     let m = &mech.inner;
-    let pts = pairs("points", points)?;
+    let pts = rows::<2>("points", points)?;
     let out: Vec<([f64; 2], u32)> = py.detach(|| {
         pts.par_iter()
             .map(|p| match ik(m, *p, None) {
@@ -304,7 +276,7 @@ fn mechanism_ik_batch<'py>(
 /// Grid search: (reason (ny, nx), {field: (ny, nx)}) with the fields of MECHANISM_FIELDS.
 #[pyfunction]
 #[pyo3(signature = (mech, grid, norm="spectral", path="nodes"))]
-fn mechanism_workspace_map<'py>(
+pub(crate) fn mechanism_workspace_map<'py>(
     py: Python<'py>,
     mech: &PyMechanism,
     grid: &PyGrid,
@@ -312,9 +284,9 @@ fn mechanism_workspace_map<'py>(
     path: &str,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
     let (m, g) = (&mech.inner, grid.inner);
-    let (n, p) = (norm_arg(norm)?, path_arg(path)?);
+    let (n, p) = (norm.parse::<Norm>()?, path.parse::<Path>()?);
     g.check_map_size()?;
-    let map = super::interruptible_result(py, |cancel| search(m, &g, n, p, cancel))?;
+    let map = interruptible_result(py, |cancel| search(m, &g, n, p, cancel))?;
     let shape = [g.ny, g.nx];
     let out = PyDict::new(py);
     for (name, f) in FIELDS.iter().zip(map.fields) {
@@ -327,7 +299,7 @@ fn mechanism_workspace_map<'py>(
 /// whose singularity margin is at least `min_margin`.
 #[pyfunction]
 #[pyo3(signature = (mech, grid, norm="spectral", path="nodes", min_margin=0.0))]
-fn mechanism_global_indices<'py>(
+pub(crate) fn mechanism_global_indices<'py>(
     py: Python<'py>,
     mech: &PyMechanism,
     grid: &PyGrid,
@@ -336,11 +308,8 @@ fn mechanism_global_indices<'py>(
     min_margin: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (m, g) = (&mech.inner, grid.inner);
-    let (n, p) = (norm_arg(norm)?, path_arg(path)?);
-    if !(finite("min_margin", min_margin)? >= 0.0 && min_margin <= 1.0) {
-        return Err(Error::invalid("min_margin", min_margin, "must lie in [0, 1]").into());
-    }
-    let gi = super::interruptible_result(py, |cancel| global_indices(m, &g, n, p, min_margin, cancel))?;
+    let (n, p) = (norm.parse::<Norm>()?, path.parse::<Path>()?);
+    let gi = interruptible_result(py, |cancel| global_indices(m, &g, n, p, min_margin, cancel))?;
     let out = PyDict::new(py);
     out.set_item("poses", gi.poses)?;
     out.set_item("area_mm2", gi.area)?;
@@ -359,29 +328,17 @@ fn mechanism_global_indices<'py>(
 
 /// The sentences of a general-engine reason code.
 #[pyfunction]
-fn mechanism_reason_text(code: u32) -> String {
+pub(crate) fn mechanism_reason_text(code: u32) -> String {
     describe(Reason(code))
 }
 
-/// Registers the class, the functions and the constants of this file on `_core`.
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyMechanism>()?;
-    m.add_function(wrap_pyfunction!(mechanism_ik, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_ik_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_fk, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_jacobians, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_error_jacobian, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_fk_perturbed, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_workspace_map, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_global_indices, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_reason_text, m)?)?;
+/// Adds the general engine's map fields and reason bits to `_core` (its margin and limit
+/// tolerance are constants of the module itself).
+pub(super) fn constants(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MECHANISM_FIELDS", FIELDS.to_vec())?;
-    m.add("MECHANISM_SINGULARITY_MARGIN", SINGULARITY_MARGIN)?;
     let bits = PyDict::new(m.py());
     for (r, name, _) in REASONS {
         bits.set_item(name, r.0)?;
     }
-    m.add("MECHANISM_REASON_BITS", bits)?;
-    m.add("MECHANISM_LIMIT_TOLERANCE", analysis::LIMIT_TOLERANCE)?;
-    Ok(())
+    m.add("MECHANISM_REASON_BITS", bits)
 }
