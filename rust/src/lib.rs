@@ -2,7 +2,7 @@
 //!
 //! Kinematics, singularities, workspace and performance indices of the 2-PPa planar parallel
 //! robot with pure translations (Zou et al., Fig. 3(f)), and the screw algebra of its type
-//! synthesis. Pure Rust; the Python bindings live in `python.rs` behind the `python` feature.
+//! synthesis. Pure Rust; the Python bindings live in `python/` behind the `python` feature.
 //!
 //! Units are millimetres and radians throughout. Equation numbers cite the paper; `ERRATA n`
 //! cites the readings in `docs/errata.md` under which its numbers reproduce.

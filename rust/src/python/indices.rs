@@ -59,6 +59,8 @@ pub(crate) fn error_indices_at(design: &PyDesign, x_P: f64, y_P: f64, norm: &str
     Ok((e.leci, e.lec, e.lep, e.ler))
 }
 
+/// A non-empty 2-D float64 array of any shape and memory order, copied into a matrix: the
+/// operand of the general error model, not rows of points (see `args::rows`).
 fn matrix(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
     let arr =
         obj.cast::<PyArray2<f64>>().map_err(|_| Error::WrongType(format!("{name} must be a 2-D float64 ndarray")))?;
@@ -71,6 +73,7 @@ fn matrix(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
     Ok(DMatrix::from_fn(r, c, |i, j| a[[i, j]]))
 }
 
+/// A matrix as a fresh (rows, cols) array.
 fn dm<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
     let v: Vec<f64> = (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect();
     v.into_pyarray(py).reshape([m.nrows(), m.ncols()]).expect("rows x cols")
