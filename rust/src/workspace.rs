@@ -45,18 +45,7 @@ impl std::str::FromStr for Path {
 
 /// The names of the per-node map fields, in [`WorkspaceMap::fields`] order.
 pub const MAP_FIELDS: [&str; 13] = [
-    "x_A5",
-    "x_B5",
-    "theta1",
-    "theta2",
-    "LCI",
-    "LECI",
-    "LEC_Tx",
-    "LEC_Ty",
-    "LEP_Tx",
-    "LEP_Ty",
-    "LER_TxTy",
-    "LER_TyTx",
+    "x_A5", "x_B5", "theta1", "theta2", "LCI", "LECI", "LEC_Tx", "LEC_Ty", "LEP_Tx", "LEP_Ty", "LER_TxTy", "LER_TyTx",
     "margin",
 ];
 
