@@ -12,6 +12,7 @@ database-free profile makes a CI run repeatable).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections.abc import Callable
@@ -120,8 +121,15 @@ POSE_FUNCTIONS: dict[str, Callable[[p2t.Design, Any, Any], Any]] = {
     "error_jacobian": p2t.error_jacobian,
     "error_indices": p2t.error_indices,
     "error_indices_frobenius": lambda d, x, y: p2t.error_indices(d, x, y, norm="frobenius"),
-    "rod_clearance": p2t.rod_clearance,
+    "rod_clearance": lambda d, x, y: _measured(d, p2t.rod_clearance(d, x, y)),
 }
+
+
+def _measured(d: p2t.Design, r: p2t.RodClearance) -> p2t.RodClearance:
+    """An infinite rod distance means the limbs lie in different planes, and only that; the
+    rest of the result is finite."""
+    assert math.isinf(r.distance) == (d.limb_planes[0] != d.limb_planes[1]), (d.limb_planes, r)
+    return dataclasses.replace(r, distance=0.0) if math.isinf(r.distance) else r
 
 
 @pytest.mark.parametrize("name", sorted(POSE_FUNCTIONS))

@@ -401,8 +401,10 @@ pub fn fk_all(m: &Mechanism, act: [f64; 2]) -> Vec<State> {
         false
     });
     let mut roots: Vec<State> = Vec::new();
+    // A huge actuated value can make Newton "converge" on NaN: no assembly, not a root.
+    let finite = |r: &State| r.x.iter().chain(r.q.iter().flatten()).all(|v| v.is_finite());
     for s in starts {
-        if let Some(r) = fk_newton(m, &s) {
+        if let Some(r) = fk_newton(m, &s).filter(finite) {
             let same = |o: &State| {
                 (o.x[0] - r.x[0]).abs() + (o.x[1] - r.x[1]).abs() <= 1e-7 * scale
                     && (0..2).all(|i| (0..3).all(|k| (o.q[i][k] - r.q[i][k]).abs() <= 1e-7 * scale.max(1.0)))

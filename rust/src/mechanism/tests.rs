@@ -440,3 +440,14 @@ fn error_sources_must_combine_uniform_sources_with_finite_weights() {
     set_error_sources(&mut m, vec![("x".into(), vec![(0, 1.0), (1, -1.0)])]).unwrap();
     assert_eq!(m.error_sources.len(), 1);
 }
+
+#[test]
+fn fk_of_a_huge_actuated_value_is_no_assembly_not_nan() {
+    // Newton "converged" on NaN here once (the bindings bound q to ±1e12 too).
+    let m = Mechanism::from_design(&Design::paper());
+    for act in [[0.0, 2.7e307], [2.7e307, 0.0]] {
+        let roots = fk_all(&m, act);
+        assert!(roots.iter().all(|r| r.x.iter().chain(r.q.iter().flatten()).all(|v| v.is_finite())), "{act:?}");
+    }
+    assert!(!fk_all(&m, [66.41101056459325, 153.58898943540675]).is_empty());
+}

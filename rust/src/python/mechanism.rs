@@ -5,7 +5,7 @@
 use super::args::{point, pose, rows, rows_flat};
 use super::design::{PyDesign, PyGrid};
 use super::interrupt::interruptible_result;
-use crate::error::{finite, Error};
+use crate::error::{coordinate, finite, Error};
 use crate::indices::Norm;
 use crate::mechanism::analysis::{
     actuators, check, describe, error_jacobian, jacobians, perturbed, set_error_sources, source_names, sources,
@@ -168,7 +168,7 @@ pub(crate) fn mechanism_ik(mech: &PyMechanism, x_P: f64, y_P: f64) -> PyResult<(
 #[pyfunction]
 pub(crate) fn mechanism_fk(mech: &PyMechanism, q_A: f64, q_B: f64) -> PyResult<Vec<StateTuple>> {
     let m = &mech.inner;
-    let act = [finite("q_A", q_A)?, finite("q_B", q_B)?];
+    let act = [coordinate("q_A", q_A)?, coordinate("q_B", q_B)?];
     Ok(fk_all(m, act).iter().map(|s| state_tuple(m, s)).collect())
 }
 
