@@ -5,7 +5,7 @@
 use super::args::{point, pose, rows, rows_flat};
 use super::design::{PyDesign, PyGrid};
 use super::interrupt::interruptible_result;
-use crate::error::{coordinate, finite, Error};
+use crate::error::{coordinate, Error};
 use crate::indices::Norm;
 use crate::mechanism::analysis::{
     actuators, check, describe, error_jacobian, jacobians, perturbed, set_error_sources, source_names, sources,
