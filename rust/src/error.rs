@@ -66,7 +66,7 @@ pub enum Error {
     #[error("{0}")]
     BadArgument(String),
     /// A worker thread of a long call panicked.
-    #[error("planar2t: a worker thread failed")]
+    #[error("a worker thread of the computation failed (a bug: please report it)")]
     WorkerFailed,
 }
 
