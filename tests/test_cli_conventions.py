@@ -37,7 +37,10 @@ def test_python_dash_m_runs_the_cli_and_prints_the_version() -> None:
     r = subprocess.run([sys.executable, "-m", "planar2t", "--version"], capture_output=True, text=True,
                        timeout=120, check=False)
     assert (r.returncode, r.stdout, r.stderr) == (0, f"planar2t {p2t.__version__}\n", "")
-    assert p2t.__version__ == "0.1.0"
+    # One version: the package's is the one pyproject.toml and Cargo.toml declare.
+    root = Path(__file__).resolve().parents[1]
+    for f in ("pyproject.toml", "Cargo.toml"):
+        assert f'\nversion = "{p2t.__version__}"\n' in (root / f).read_text(encoding="utf-8"), f
 
 
 def test_python_dash_m_fails_as_the_cli_does() -> None:

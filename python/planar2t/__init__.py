@@ -86,7 +86,7 @@ from .workspace import (
     workspace,
 )
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 # A library is silent unless its user asks: records of "planar2t.*" go nowhere by default (not to
 # logging's last-resort stderr handler); the CLI's -v, or the application's own configuration,
