@@ -112,6 +112,11 @@ def test_old_global_index_dicts_are_accepted_with_a_warning() -> None:
 
 
 def test_old_result_spellings_are_accepted_with_a_warning() -> None:
+    ex = p2t.exact_workspace(PAPER)
+    with pytest.deprecated_call(match="exact_area_mm2"):
+        assert ex.area_mm2 == ex.exact_area_mm2
+    with pytest.deprecated_call(match="exact_y_range"):
+        assert ex.y_range == ex.exact_y_range
     s = p2t.singularity(PAPER, 97.5, 80.0)
     with pytest.deprecated_call(match="det_JQ"):
         assert s.det_JQ == s.det_JQ_normalised
@@ -207,3 +212,26 @@ def test_no_public_function_returns_a_bare_dict() -> None:
                 if ret.startswith(("dict", "tuple")):
                     offenders.append(f"{mod.__name__}.{n} -> {ret}")
     assert not offenders, offenders
+
+
+def test_a_users_script_sees_every_old_spelling_warned_with_default_filters(tmp_path: Path) -> None:
+    # Python shows a DeprecationWarning by default only when it names a line of __main__: each
+    # warning must name the user's line, however deep inside planar2t the old spelling is read.
+    script = tmp_path / "old.py"
+    script.write_text(
+        "import planar2t as p, planar2t.mechanism as pm\n"
+        "d = p.Design.paper()\n"
+        "gi = p.global_indices()\n"
+        "gi.GEC['Tx']\n"
+        "w = p.workspace(d, p.design_grid(d, step=8.0), fields=['LER_Tx/Ty'])\n"
+        "'LER_Tx/Ty' in w.maps\n"
+        "w.maps.get('LER_Tx/Ty')\n"
+        "p.singularity(d, 97.5, 80.0).det_JQ\n"
+        "pm.global_indices(pm.Mechanism.from_design(d), p.Grid.paper()).GER\n"
+        "p.sweep([d], p.GridSpec(step=8.0), ['GER_Tx/Ty'])\n",
+        encoding="utf-8")
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, check=True)
+    lines = [ln for ln in r.stderr.splitlines() if "DeprecationWarning" in ln]
+    assert len(lines) == 7, r.stderr
+    assert all(ln.startswith(f"{script}:") for ln in lines), r.stderr
+    assert [int(ln.split(":")[1]) for ln in lines] == [4, 5, 6, 7, 8, 9, 10]

@@ -73,18 +73,18 @@ def test_exact_workspace_and_convergence(paper: p2t.Design) -> None:
     # ERRATA: y ∈ [66.1438, 97.4359], area 1251.10 mm² (1017.83 with y ≤ 95).
     ex = p2t.exact_workspace(paper)
     assert ex is not None
-    assert (round(ex.y_range[0], 4), round(ex.y_range[1], 4)) == (66.1438, 97.4359)
-    assert round(ex.area_mm2, 2) == 1251.10
+    assert (round(ex.exact_y_range[0], 4), round(ex.exact_y_range[1], 4)) == (66.1438, 97.4359)
+    assert round(ex.exact_area_mm2, 2) == 1251.10
     capped = p2t.exact_workspace(paper, y_max=95.0)
-    assert capped is not None and round(capped.area_mm2, 2) == 1017.83
+    assert capped is not None and round(capped.exact_area_mm2, 2) == 1017.83
     # The grid area approaches it as the step shrinks. Its error is dominated by where the last
     # row falls below the top edge, which is ~105 mm wide (x_P ∈ [L3 + c, L1 − L3 − c], c = L3):
     # |error| ≤ (105 + perimeter-ish slack) · step.
     for step in (1.0, 0.1, 0.01):
         gi = p2t.global_indices(paper, p2t.design_grid(paper, step=step, x_anchor=0.0))
-        assert abs(gi.area_mm2 - ex.area_mm2) <= 120.0 * step, (step, gi.area_mm2)
-        assert ex.y_range[0] <= gi.y_range[0] and gi.y_range[1] <= ex.y_range[1]
-        assert gi.y_range[1] > ex.y_range[1] - step - 1e-9
+        assert abs(gi.area_mm2 - ex.exact_area_mm2) <= 120.0 * step, (step, gi.area_mm2)
+        assert ex.exact_y_range[0] <= gi.y_range[0] and gi.y_range[1] <= ex.exact_y_range[1]
+        assert gi.y_range[1] > ex.exact_y_range[1] - step - 1e-9
 
 
 def test_workspace_is_symmetric_about_97_5(paper: p2t.Design) -> None:

@@ -157,8 +157,8 @@ def cmd_design(args: argparse.Namespace) -> int:
         "valid": True,
         "symmetric": d.is_symmetric(),
         "limbs_coplanar": d.limbs_coplanar(),
-        "workspace_y_range": list(ws.y_range) if ws else None,
-        "workspace_area_mm2": ws.area_mm2 if ws else 0.0,
+        "exact_y_range": list(ws.exact_y_range) if ws else None,
+        "exact_area_mm2": ws.exact_area_mm2 if ws else 0.0,
     }
     emit(
         args,
@@ -167,8 +167,9 @@ def cmd_design(args: argparse.Namespace) -> int:
             ("valid", "yes"),
             ("symmetric (L2 = L4, L3 = L5)", "yes" if d.is_symmetric() else "no"),
             ("limbs in one plane", "yes" if d.limbs_coplanar() else "no"),
-            ("workspace y range (mm)", f"{ws.y_range[0]:.4f} .. {ws.y_range[1]:.4f}" if ws else "empty"),
-            ("workspace area (mm^2)", ws.area_mm2 if ws else 0.0),
+            ("exact y_P range (mm)",
+             f"{ws.exact_y_range[0]:.4f} .. {ws.exact_y_range[1]:.4f}" if ws else "empty"),
+            ("exact area (mm^2)", ws.exact_area_mm2 if ws else 0.0),
         ],
     )
     return 0
@@ -204,8 +205,8 @@ def cmd_workspace(args: argparse.Namespace) -> int:
         "grid_shape": list(g.shape),
         "y_range": [float(pts[:, 1].min()), float(pts[:, 1].max())] if len(pts) else None,
         "x_range": [float(pts[:, 0].min()), float(pts[:, 0].max())] if len(pts) else None,
-        "exact_y_range": list(ex.y_range) if ex else None,
-        "exact_area_mm2": ex.area_mm2 if ex else 0.0,
+        "exact_y_range": list(ex.exact_y_range) if ex else None,
+        "exact_area_mm2": ex.exact_area_mm2 if ex else 0.0,
         "failures": w.reason_counts(),
     }
     rows: list[tuple[str, Any]] = [
@@ -213,7 +214,7 @@ def cmd_workspace(args: argparse.Namespace) -> int:
         ("poses", w.poses),
         ("area (mm^2, poses x step^2)", w.area_mm2),
         ("exact area (mm^2)", data["exact_area_mm2"]),
-        ("exact y range (mm)", f"{ex.y_range[0]:.4f} .. {ex.y_range[1]:.4f}" if ex else "empty"),
+        ("exact y range (mm)", f"{ex.exact_y_range[0]:.4f} .. {ex.exact_y_range[1]:.4f}" if ex else "empty"),
     ]
     rows += [(f"nodes failing {k}", v) for k, v in w.reason_counts().items() if v]
     emit(args, data, rows)

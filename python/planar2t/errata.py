@@ -197,7 +197,7 @@ def y_cap() -> Erratum:
     full = global_indices(d, design_grid(d))
     assert full.y_range is not None  # the prototype's grid
     ex = exact_workspace(d)
-    top = math.nan if ex is None else ex.y_range[1]
+    top = math.nan if ex is None else ex.exact_y_range[1]
     return Erratum(
         8, "an unstated cap y_P ≤ 95 mm on the grid of the global indices and of Fig. 12",
         f"The stated constraints reach y_P = {top:.2f} mm (exact workspace). The published global "

@@ -11,7 +11,8 @@ determinant) are still accepted, with a :class:`DeprecationWarning`, until 0.3.
 
 >>> QUANTITIES["LER_TxTy"].label, QUANTITIES["LER_TxTy"].equation
 ('LER(Tx/Ty)', 'eq. 34')
->>> import warnings
+>>> import sys
+import warnings
 >>> with warnings.catch_warnings():
 ...     warnings.simplefilter("ignore", DeprecationWarning)
 ...     current("LER_Tx/Ty")
@@ -20,6 +21,7 @@ determinant) are still accepted, with a :class:`DeprecationWarning`, until 0.3.
 
 from __future__ import annotations
 
+import sys
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -105,6 +107,13 @@ QUANTITIES: dict[str, Quantity] = dict([
     _q("area_mm2", "area", "mm²", "workspace area on the grid: poses × step²", "Sec. IV-B"),
     _q("exact_area_mm2", "exact area", "mm²",
        "area of the continuous workspace below the grid's top, without a grid (quadrature)"),
+    _q("exact_y_range", "exact y_P range", "mm", "lowest and highest y_P of the continuous workspace"),
+    _q("LCI_range", "LCI range", "", "the smallest and largest LCI over the workspace nodes (a sweep's "
+       "best_LCI, worst_LCI)", "eq. 23"),
+    _q("LECI_range", "LECI range", "", "the smallest and largest LECI over the workspace nodes "
+       "(a sweep's worst_LECI is its end)", "eq. 31"),
+    _q("x_range", "x_P range", "mm", "the workspace nodes' X bounds (a sweep's x_min, x_max)"),
+    _q("y_range", "y_P range", "mm", "the workspace nodes' Y bounds (a sweep's y_min, y_max)"),
     _q("y_min", "lowest y_P", "mm", "the lowest workspace node's y_P"),
     _q("y_max", "highest y_P", "mm", "the highest workspace node's y_P"),
     _q("y_span", "y_P span", "mm", "y_max − y_min"),
@@ -158,15 +167,25 @@ def label(key: str) -> str:
     return q.label if q is not None else key
 
 
-def deprecated(old: str, new: str, *, stacklevel: int = 3) -> None:
+def _caller_level() -> int:
+    """The ``stacklevel`` of the first frame outside planar2t: the user's line, which Python's
+    default filters show (a warning blamed on planar2t's own code would be hidden)."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and str(frame.f_globals.get("__name__", "")).partition(".")[0] == "planar2t":
+        frame, level = frame.f_back, level + 1  # type: ignore[assignment]
+    return level
+
+
+def deprecated(old: str, new: str) -> None:
     """Warns that ``old`` is 0.1's spelling of ``new`` (a :class:`DeprecationWarning`).
 
     Parameters
     ----------
     old, new : str
         The two spellings.
-    stacklevel : int, default 3
-        Whose line the warning names: 3 is the caller of the function that calls this.
+
+    The warning names the first line outside planar2t, the user's (however deep inside
+    planar2t the old spelling was read), so Python's default filters show it.
 
     Returns
     -------
@@ -174,7 +193,8 @@ def deprecated(old: str, new: str, *, stacklevel: int = 3) -> None:
 
     Examples
     --------
-    >>> import warnings
+    >>> import sys
+import warnings
     >>> with warnings.catch_warnings(record=True) as w:
     ...     warnings.simplefilter("always")
     ...     deprecated("GER_Tx/Ty", "GER_TxTy")
@@ -182,7 +202,7 @@ def deprecated(old: str, new: str, *, stacklevel: int = 3) -> None:
     "'GER_Tx/Ty' is the old spelling of 'GER_TxTy' (planar2t 0.1); it will be removed in 0.3"
     """
     warnings.warn(f"{old!r} is the old spelling of {new!r} (planar2t 0.1); it will be removed in 0.3",
-                  DeprecationWarning, stacklevel=stacklevel)
+                  DeprecationWarning, stacklevel=_caller_level())
 
 
 def current(name: V) -> V:
@@ -207,7 +227,7 @@ def current(name: V) -> V:
     new = DEPRECATED.get(name) if isinstance(name, str) else None
     if new is None:
         return name
-    deprecated(str(name), new, stacklevel=4)
+    deprecated(str(name), new)
     return new  # type: ignore[return-value]
 
 
@@ -219,7 +239,8 @@ class Columns(dict[str, V]):
 
     Examples
     --------
-    >>> import warnings
+    >>> import sys
+import warnings
     >>> c = Columns({"LER_TxTy": 1.5})
     >>> with warnings.catch_warnings(record=True) as w:
     ...     warnings.simplefilter("always")
@@ -227,12 +248,29 @@ class Columns(dict[str, V]):
     (1.5, 'DeprecationWarning')
     """
 
-    def __missing__(self, key: str) -> V:
-        new = DEPRECATED.get(key)
+    def _renamed(self, key: object) -> str | None:
+        """The key of an old spelling this dict holds, with a warning; None otherwise."""
+        new = DEPRECATED.get(key) if isinstance(key, str) else None
         if new is None or not dict.__contains__(self, new):
+            return None
+        deprecated(str(key), new)
+        return new
+
+    def __missing__(self, key: str) -> V:
+        new = self._renamed(key)
+        if new is None:
             raise KeyError(key)
-        deprecated(key, new)
         return self[new]
+
+    def __contains__(self, key: object) -> bool:
+        return dict.__contains__(self, key) or self._renamed(key) is not None
+
+    def get(self, key: str, default: V | None = None) -> V | None:  # type: ignore[override]
+        """``self[key]`` (an old spelling with a warning), or ``default``."""
+        if dict.__contains__(self, key):
+            return dict.__getitem__(self, key)
+        new = self._renamed(key)
+        return default if new is None else dict.__getitem__(self, new)
 
 
 def _dof_dict(values: Mapping[str, float], prefix: str) -> dict[str, float]:

@@ -102,7 +102,7 @@ def heights(
     w = exact_workspace(d, y_max=y_max)
     if w is None:
         raise ValueError(f"the design has no workspace below y_P = {y_max} mm: {d!r}")
-    lo, hi = w.y_range
+    lo, hi = w.exact_y_range
     y = np.arange(math.ceil(lo / step - 1e-9), math.floor(hi / step + 1e-9) + 1) * step
     if y.size < 3:  # a thin workspace: sample it evenly instead
         y = np.linspace(lo, hi, 29)

@@ -358,8 +358,8 @@ def workspace_section(ctx: Context) -> Section:
     ]
     if ex is not None:
         rows += [
-            ["exact area (mm²)", fmt(ex.area_mm2, 2)],
-            ["exact y_P range (mm)", f"{ex.y_range[0]:.4f} .. {ex.y_range[1]:.4f}"],
+            ["exact area (mm²)", fmt(ex.exact_area_mm2, 2)],
+            ["exact y_P range (mm)", f"{ex.exact_y_range[0]:.4f} .. {ex.exact_y_range[1]:.4f}"],
         ]
     rows += [[f"nodes failing {k}", fmt(v)] for k, v in counts.items() if v]
     s.add(
@@ -379,7 +379,7 @@ def workspace_section(ctx: Context) -> Section:
             "poses": w.poses,
             "area_mm2": w.area_mm2,
             "failures": counts,
-            "exact": None if ex is None else {"y_range": ex.y_range, "area_mm2": ex.area_mm2},
+            "exact": None if ex is None else ex.to_dict(),
         },
     )
     return s

@@ -243,12 +243,12 @@ def workspace_checks(design: Design, compare: bool) -> list[Check]:
         reading = "stated constraints only" if cap is None else "reading 8 (the y_P ≤ 95 mm cap)"
         if cap is None:
             rows += [
-                reference_row("workspace", "lowest y_P (mm)", ex.y_range[0], float(yc.min()), 2 * step,
+                reference_row("workspace", "lowest y_P (mm)", ex.exact_y_range[0], float(yc.min()), 2 * step,
                               reading=reading, how=how + "; tolerance: two grid steps"),
-                reference_row("workspace", "highest y_P (mm)", ex.y_range[1], float(yc.max()), 2 * step,
+                reference_row("workspace", "highest y_P (mm)", ex.exact_y_range[1], float(yc.max()), 2 * step,
                               reading=reading, how=how + "; tolerance: two grid steps"),
             ]
-        rows.append(reference_row("workspace", f"area{tag} (mm²)", ex.area_mm2, wc.area_mm2, band,
+        rows.append(reference_row("workspace", f"area{tag} (mm²)", ex.exact_area_mm2, wc.area_mm2, band,
                                   reading=reading, how=how + "; tolerance: the boundary nodes' area"))
     return rows
 

@@ -390,19 +390,32 @@ class ExactWorkspace(Result):
 
     Attributes
     ----------
-    y_range : (float, float)
+    exact_y_range : (float, float)
         The lowest and highest y_P of the workspace (mm).
-    area_mm2 : float
-        Its area (mm²).
+    exact_area_mm2 : float
+        Its area (mm²). ``area_mm2`` is the grid's (poses × step²) everywhere else, so 0.1's
+        ``area_mm2`` and ``y_range`` here are deprecated spellings.
 
     Examples
     --------
-    >>> round(exact_workspace().area_mm2, 2)
+    >>> round(exact_workspace().exact_area_mm2, 2)
     1251.1
     """
 
-    y_range: tuple[float, float]
-    area_mm2: float
+    exact_y_range: tuple[float, float]
+    exact_area_mm2: float
+
+    @property
+    def y_range(self) -> tuple[float, float]:
+        """Deprecated: :attr:`exact_y_range`."""
+        deprecated("ExactWorkspace.y_range", "exact_y_range")
+        return self.exact_y_range
+
+    @property
+    def area_mm2(self) -> float:
+        """Deprecated: :attr:`exact_area_mm2`."""
+        deprecated("ExactWorkspace.area_mm2", "exact_area_mm2")
+        return self.exact_area_mm2
 
 
 def exact_workspace(
@@ -431,7 +444,7 @@ def exact_workspace(
     Examples
     --------
     >>> e = exact_workspace()
-    >>> [round(y, 3) for y in e.y_range], round(e.area_mm2, 1)
+    >>> [round(y, 3) for y in e.exact_y_range], round(e.exact_area_mm2, 1)
     ([66.144, 97.436], 1251.1)
     """
     d = _design_arg(design)

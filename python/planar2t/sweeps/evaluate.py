@@ -113,7 +113,7 @@ def evaluate_design(
         if o == "exact_area_mm2":
             y_top = g.y[-1]
             w = exact_workspace(design, y_max=float(y_top)) if y_top > 0 else None
-            out.append(0.0 if w is None else float(w.area_mm2))
+            out.append(0.0 if w is None else float(w.exact_area_mm2))
         elif o == "poses":
             out.append(float(r.poses))
         elif o == "area_mm2":
