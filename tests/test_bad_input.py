@@ -188,3 +188,46 @@ def test_a_reason_code_out_of_range_is_a_named_error(code: object) -> None:
         with pytest.raises(ValueError, match="code = "):
             f(code)  # type: ignore[arg-type]
     assert p2t.reason_names(np.uint32(3)) == ["reach_A", "reach_B"]
+
+
+SCALAR_CALLS = {
+    "ik": lambda v: p2t.ik(PAPER, v, 90.0),
+    "fk": lambda v: p2t.fk(PAPER, v, 153.6),
+    "jacobians": lambda v: p2t.jacobians(PAPER, 97.5, v),
+    "singularity": lambda v: p2t.singularity(PAPER, v, 80.0),
+    "lci": lambda v: p2t.lci(PAPER, v, 80.0),
+    "lci_closed_form": lambda v: p2t.lci_closed_form(100.0, 100.0, v),
+    "error_jacobian": lambda v: p2t.error_jacobian(PAPER, v, 80.0),
+    "error_indices": lambda v: p2t.error_indices(PAPER, 97.5, v),
+    "rod_clearance": lambda v: p2t.rod_clearance(PAPER, v, 80.0),
+    "classify_singularity": lambda v: p2t.classify_singularity(80.0, 80.0, v, 2.0),
+}
+
+
+@pytest.mark.parametrize("name", sorted(SCALAR_CALLS))
+@pytest.mark.parametrize("value", [True, "97.5", [80.0], None])
+def test_a_coordinate_that_is_not_a_number_is_a_named_type_error(name: str, value: object) -> None:
+    # A bool is not x_P = 1 and "97.5" is not 97.5: both are refused by name.
+    with pytest.raises(TypeError, match=r"(x_P|y_P|x_A5|theta1) must be a real number"):
+        SCALAR_CALLS[name](value)
+
+
+def test_choices_and_fields_of_the_wrong_type_are_named() -> None:
+    from planar2t import mechanism as pm
+    pts = [[97.5, 80.0]]
+    with pytest.raises(TypeError, match="norm must be one of 'spectral', 'frobenius'"):
+        p2t.error_indices_batch(PAPER, pts, norm=True)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="mode must be one of 'up', 'down'"):
+        p2t.fk_batch(PAPER, pts, mode=1)  # type: ignore[arg-type]
+    grid = p2t.design_grid(PAPER, step=8.0)
+    with pytest.raises(TypeError, match=r"fields\[0\] must be a field name"):
+        p2t.workspace(PAPER, grid, fields=[1])  # type: ignore[list-item]
+    with pytest.raises(TypeError, match="fields must be a field name or a list"):
+        p2t.workspace(PAPER, grid, fields=1)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="path must be one of 'rows', 'nodes'"):
+        p2t.global_indices(PAPER, grid, path=None)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="min_margin must be a real number"):
+        pm.global_indices(pm.Mechanism.from_design(PAPER), grid, min_margin=True)  # type: ignore[arg-type]
+    # One objective named as a string is that objective, as one field is for workspace.
+    t = p2t.sweep([PAPER], p2t.GridSpec(step=8.0), "GEC_Tx")  # type: ignore[arg-type]
+    assert "GEC_Tx" in t and "G" not in t

@@ -1,4 +1,5 @@
-"""Argument conversion shared by the batch calls: array-likes of real numbers to float64 (N, 2)."""
+"""Argument conversion shared by the API: array-likes of real numbers to float64 (N, 2), and
+scalar numbers and choice strings checked by name before they reach the core."""
 
 from __future__ import annotations
 
@@ -6,6 +7,11 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
+#: The choices of the ``norm``, ``path`` and ``mode`` arguments.
+NORMS = ("spectral", "frobenius")
+PATHS = ("rows", "nodes")
+MODES = ("up", "down")
 
 
 def as_pairs(name: str, value: Any) -> npt.NDArray[np.float64]:
@@ -32,3 +38,30 @@ def as_pairs(name: str, value: Any) -> npt.NDArray[np.float64]:
     if arr.shape[0] == 0:
         raise ValueError(f"{name} is empty: shape {arr.shape}; give at least one point")
     return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def real(name: str, value: Any) -> float:
+    """``value`` as a float when it is a real number (Python or NumPy int or float), else a
+    TypeError naming ``name``: a bool, a string or a list is not a coordinate.
+
+    >>> real("x_P", 97), real("y_P", np.float32(80.0))
+    (97.0, 80.0)
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        return float(value)  # a 0-d array of a number, e.g. from a reduction
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+    return float(value)
+
+
+def text(name: str, value: Any, choices: tuple[str, ...]) -> str:
+    """``value`` when it is a string (the core names a string it does not know), else a
+    TypeError naming ``name`` and the choices.
+
+    >>> text("norm", "spectral", ("spectral", "frobenius"))
+    'spectral'
+    """
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be one of {', '.join(map(repr, choices))}, got "
+                        f"{type(value).__name__} {value!r}")
+    return value

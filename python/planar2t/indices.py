@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._arrays import as_pairs
+from ._arrays import NORMS, as_pairs, real, text
 from ._core import Design
 from .kinematics import _Batch
 from .names import deprecated
@@ -51,7 +51,7 @@ def lci(design: Design, x_P: float, y_P: float) -> float:
     >>> round(lci(Design.paper(), 97.5, 80.0), 4)
     2.0833
     """
-    return _core.local_condition_index(design, float(x_P), float(y_P))
+    return _core.local_condition_index(design, real("x_P", x_P), real("y_P", y_P))
 
 
 def lci_closed_form(L2: float, L4: float, y_P: float) -> float:
@@ -79,7 +79,7 @@ def lci_closed_form(L2: float, L4: float, y_P: float) -> float:
     >>> round(lci_closed_form(100.0, 100.0, 80.0), 4)
     2.0833
     """
-    return _core.lci_closed_form(float(L2), float(L4), float(y_P))
+    return _core.lci_closed_form(real("L2", L2), real("L4", L4), real("y_P", y_P))
 
 
 def error_jacobian(design: Design, x_P: float, y_P: float) -> npt.NDArray[np.float64]:
@@ -109,7 +109,7 @@ def error_jacobian(design: Design, x_P: float, y_P: float) -> npt.NDArray[np.flo
     >>> error_jacobian(Design.paper(), 97.5, 80.0).round(3)[0].tolist()
     [0.5, 0.5, 0.833, 0.5, -0.833, -0.5, 0.0]
     """
-    return _core.error_jacobian_at(design, float(x_P), float(y_P))
+    return _core.error_jacobian_at(design, real("x_P", x_P), real("y_P", y_P))
 
 
 @dataclass(frozen=True)
@@ -180,7 +180,8 @@ def error_indices(
     >>> round(e.LECI, 4), round(e.LEC_Tx, 4), round(e.LER_TxTy * e.LER_TyTx, 12)
     (1.1195, 1.5456, 1.0)
     """
-    leci, lec, lep, ler = _core.error_indices_at(design, float(x_P), float(y_P), norm)
+    leci, lec, lep, ler = _core.error_indices_at(design, real("x_P", x_P), real("y_P", y_P),
+                                                 text("norm", norm, NORMS))
     return ErrorIndices(leci, leci, None, lec[0], lec[1], lep[0], lep[1], ler[0], ler[1])
 
 
@@ -269,7 +270,8 @@ def error_model(
         return np.ascontiguousarray(a, dtype=np.float64)
 
     aes = None if J_AES is None else mat("J_AES", J_AES)
-    return ErrorModel(**_core.error_model(mat("J_XE", J_XE), mat("J_LES", J_LES), aes, norm))
+    r = _core.error_model(mat("J_XE", J_XE), mat("J_LES", J_LES), aes, text("norm", norm, NORMS))
+    return ErrorModel(**r)
 
 
 @dataclass(frozen=True)
@@ -316,12 +318,15 @@ class ErrorJacobianBatch(_Batch):
 
 @dataclass(frozen=True)
 class ErrorIndicesBatch(_Batch):
-    """:func:`error_indices` of N points; as for :class:`ErrorIndices`, LLECI = LECI and there is
-    no LAECI.
+    """:func:`error_indices` of N points: the fields of :class:`ErrorIndices`, each (N,).
 
     Attributes
     ----------
-    LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx : ndarray, shape (N,)
+    LECI, LLECI : ndarray, shape (N,)
+        Equal (every error source of the 2-PPa is linear); NaN where ``reason != 0``.
+    LAECI : None
+        No angular source.
+    LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx : ndarray, shape (N,)
         NaN where ``reason != 0``.
     reason : ndarray of uint32, shape (N,)
         The reach bits, or :data:`planar2t.REASON_SINGULAR` where LECI is infinite.
@@ -333,6 +338,8 @@ class ErrorIndicesBatch(_Batch):
     """
 
     LECI: FloatArray
+    LLECI: FloatArray
+    LAECI: None
     LEC_Tx: FloatArray
     LEC_Ty: FloatArray
     LEP_Tx: FloatArray
@@ -340,11 +347,6 @@ class ErrorIndicesBatch(_Batch):
     LER_TxTy: FloatArray
     LER_TyTx: FloatArray
     reason: npt.NDArray[np.uint32]
-
-    @property
-    def LLECI(self) -> FloatArray:
-        """LLECI, equal to LECI: every error source of the 2-PPa is linear."""
-        return self.LECI
 
 
 def lci_batch(design: Design, points: Any) -> LCIBatch:
@@ -433,4 +435,5 @@ def error_indices_batch(design: Design, points: Any, *, norm: Norm = "spectral")
     >>> bool(b.LECI[0] == error_indices(Design.paper(), 97.5, 80.0).LECI)
     True
     """
-    return ErrorIndicesBatch(*_core.error_indices_batch(design, as_pairs("points", points), norm))
+    leci, *rest = _core.error_indices_batch(design, as_pairs("points", points), text("norm", norm, NORMS))
+    return ErrorIndicesBatch(leci, leci, None, *rest)  # type: ignore[arg-type]

@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._arrays import as_pairs
+from ._arrays import MODES, as_pairs, real, text
 from ._core import Design, FKSolution, IKSolution
 from .names import deprecated
 from .results import Result
@@ -195,7 +195,7 @@ def ik(design: Design, x_P: float, y_P: float, *, check_limits: bool = True) -> 
     >>> round(s.x_A5 + 17.5, 3), round(s.x_B5 + 17.5, 2)
     (83.911, 171.09)
     """
-    return _core.ik(design, x_P, y_P, check_limits=check_limits)
+    return _core.ik(design, real("x_P", x_P), real("y_P", y_P), check_limits=check_limits)
 
 
 def fk(
@@ -232,7 +232,8 @@ def fk(
     >>> round(p.x_P, 9), round(p.y_P, 9)
     (110.0, 90.0)
     """
-    return _core.fk(design, x_A5, x_B5, mode=mode, check_limits=check_limits)
+    return _core.fk(design, real("x_A5", x_A5), real("x_B5", x_B5), mode=text("mode", mode, MODES),
+                    check_limits=check_limits)
 
 
 def ik_batch(
@@ -315,7 +316,8 @@ def fk_batch(
     >>> fk_batch(d, [[s.x_A5, s.x_B5]]).y_P.round(9).tolist()
     [90.0]
     """
-    arrays = _core.fk_batch(design, as_pairs("joints", joints), mode, check_limits, _columns(out, FKBatch))
+    arrays = _core.fk_batch(design, as_pairs("joints", joints), text("mode", mode, MODES), check_limits,
+                            _columns(out, FKBatch))
     return out if out is not None else FKBatch(*arrays)
 
 
@@ -355,7 +357,7 @@ def jacobians(design: Design, x_P: float, y_P: float) -> Jacobians:
     >>> jacobians(Design.paper(), 97.5, 80.0).J.round(4).tolist()
     [[1.0, 1.3333], [1.0, -1.3333]]
     """
-    return Jacobians(*_core.jacobians(design, float(x_P), float(y_P)))
+    return Jacobians(*_core.jacobians(design, real("x_P", x_P), real("y_P", y_P)))
 
 
 def singularity(design: Design, x_P: float, y_P: float, *, tol: float = 1e-9) -> Singularity:
@@ -386,7 +388,7 @@ def singularity(design: Design, x_P: float, y_P: float, *, tol: float = 1e-9) ->
     >>> singularity(d, 97.5, 80.0).kind, singularity(d, 97.5, 0.0).kind
     ('none', 'type II')
     """
-    return Singularity(*_core.singularity(design, float(x_P), float(y_P), tol))
+    return Singularity(*_core.singularity(design, real("x_P", x_P), real("y_P", y_P), real("tol", tol)))
 
 
 def classify_singularity(
@@ -420,7 +422,8 @@ def classify_singularity(
     >>> s.kind, s.cases
     ('combined', 'abi')
     """
-    return Singularity(*_core.classify_singularity(L2, L4, theta1, theta2, tol))
+    return Singularity(*_core.classify_singularity(real("L2", L2), real("L4", L4), real("theta1", theta1),
+                                                   real("theta2", theta2), real("tol", tol)))
 
 
 @dataclass(frozen=True)
@@ -484,8 +487,8 @@ def rod_clearance(design: Design, x_P: float, y_P: float) -> RodClearance:
     >>> r.distance, r.eq22, r.interferes
     (inf, 45.0, False)
     """
-    distance, eq22 = _core.interference(design, float(x_P), float(y_P))
-    return RodClearance(distance, eq22, _core.rod_segments(design, float(x_P), float(y_P)),
+    distance, eq22 = _core.interference(design, real("x_P", x_P), real("y_P", y_P))
+    return RodClearance(distance, eq22, _core.rod_segments(design, real("x_P", x_P), real("y_P", y_P)),
                         design.rod_diameter)
 
 
@@ -632,7 +635,7 @@ def singularity_batch(design: Design, points: Any, *, tol: float = 1e-9) -> Sing
     ['none', 'type II']
     """
     kind, cases, det_q, det_x, margin, reason = _core.singularity_batch(
-        design, as_pairs("points", points), tol
+        design, as_pairs("points", points), real("tol", tol)
     )
     ok = reason == 0
     # The core codes kind and cases as small integers (exact in float64); "" where unreachable.

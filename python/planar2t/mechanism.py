@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._arrays import as_pairs
+from ._arrays import NORMS, PATHS, as_pairs, real, text
 from ._core import Design, Grid
 from .errors import UnreachableError
 from .kinematics import reason_code
@@ -753,7 +753,7 @@ def ik(m: Mechanism, x_P: float, y_P: float) -> MechanismIK:
     >>> [round(q, 3) for q in s.actuated], s.reason  # x_A5, x_B5 of the closed forms
     ([66.411, 153.589], 0)
     """
-    a, b, r = _core.mechanism_ik(m.core, float(x_P), float(y_P))
+    a, b, r = _core.mechanism_ik(m.core, real("x_P", x_P), real("y_P", y_P))
     act = (a[m.limbs[0].actuated], b[m.limbs[1].actuated])
     return MechanismIK(tuple(a), tuple(b), act, int(r))
 
@@ -921,7 +921,7 @@ def fk(m: Mechanism, q_A: float, q_B: float) -> list[Assembly]:
     """
     return [
         Assembly(p[0], p[1], tuple(a), tuple(b))
-        for p, a, b in _core.mechanism_fk(m.core, float(q_A), float(q_B))
+        for p, a, b in _core.mechanism_fk(m.core, real("q_A", q_A), real("q_B", q_B))
     ]
 
 
@@ -1019,7 +1019,7 @@ def jacobians(m: Mechanism, x_P: float, y_P: float) -> MechanismJacobians:
     >>> round(j.LCI, 3)
     2.549
     """
-    d = _core.mechanism_jacobians(m.core, float(x_P), float(y_P))
+    d = _core.mechanism_jacobians(m.core, real("x_P", x_P), real("y_P", y_P))
     return MechanismJacobians(
         J_Q=tuple(d["J_Q"]),
         J_X=np.array(d["J_X"]),
@@ -1063,7 +1063,7 @@ def error_jacobian(m: Mechanism, x_P: float, y_P: float) -> FloatArray:
     >>> je.shape, je.round(3)[0].tolist()
     ((2, 7), [0.5, 0.5, 0.833, 0.5, -0.833, -0.5, 0.0])
     """
-    return np.asarray(_core.mechanism_error_jacobian(m.core, float(x_P), float(y_P)))
+    return np.asarray(_core.mechanism_error_jacobian(m.core, real("x_P", x_P), real("y_P", y_P)))
 
 
 def reason_names(code: int) -> list[str]:
@@ -1254,7 +1254,7 @@ def _path(m: Mechanism, path: SearchPath | None) -> str:
     """The search path: the row path by default where the mechanism has the row structure."""
     if path is None:
         return "rows" if m.has_rows else "nodes"
-    if path == "rows" and not m.has_rows:
+    if text("path", path, PATHS) == "rows" and not m.has_rows:
         raise ValueError(f"path = 'rows': {m.name} has no row structure (both limbs must slide on the rail)")
     return path
 
@@ -1297,7 +1297,7 @@ def workspace(
     """
     g = grid if grid is not None else mechanism_grid(m)
     p = _path(m, path)
-    reason, maps = _core.mechanism_workspace_map(m.core, g, norm, p)
+    reason, maps = _core.mechanism_workspace_map(m.core, g, text("norm", norm, NORMS), p)
     return MechanismWorkspace(m, g, reason, Columns(maps))
 
 
@@ -1440,7 +1440,8 @@ def global_indices(
     """
     g = grid if grid is not None else mechanism_grid(m)
     p = _path(m, path)
-    r = _core.mechanism_global_indices(m.core, g, norm, p, float(min_margin))
+    r = _core.mechanism_global_indices(m.core, g, text("norm", norm, NORMS), p,
+                                       real("min_margin", min_margin))
     return MechanismGlobalIndices(**_GlobalMeans._flat(r), conditioned=r["conditioned"],
                                   smallest_margin=r["min_margin"])
 
@@ -1523,7 +1524,8 @@ def error_model_check(
     je = error_jacobian(uniform, x_P, y_P)
     rng = np.random.default_rng(seed)
     delta = rng.normal(0.0, sigma, size=(samples, je.shape[1]))
-    pts, ok = _core.mechanism_fk_perturbed(uniform.core, float(x_P), float(y_P), np.ascontiguousarray(delta))
+    pts, ok = _core.mechanism_fk_perturbed(uniform.core, real("x_P", x_P), real("y_P", y_P),
+                                           np.ascontiguousarray(delta))
     if not ok.all():
         raise ValueError(
             f"sigma = {sigma}: {int((~ok).sum())} perturbed mechanisms do not assemble; use a smaller sigma"

@@ -16,6 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._arrays import NORMS, PATHS, real, text
 from ._core import Design, Grid
 from .names import Columns, _dof_dict, current, deprecated
 from .results import Result
@@ -68,17 +69,11 @@ def design_grid(
     d = _design_arg(design)
     top = min(d.L2, d.L4)
     if y_max is not None:
-        cap = _real("y_max", y_max)
+        cap = real("y_max", y_max)
         if not (math.isfinite(cap) and cap > 0):  # a NaN cap must not vanish in min()
             raise ValueError(f"y_max = {cap!r}: must be a finite number > 0 mm, or None for no cap")
         top = min(top, cap)
     return Grid((0.0, d.L1), (0.0, top), step, x_anchor, y_anchor)
-
-
-def _real(name: str, v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a number, got {type(v).__name__} {v!r}")
-    return float(v)
 
 
 def _design_arg(design: Any) -> Design:
@@ -233,9 +228,20 @@ def workspace(
         fields = [fields]
     if fields is None and not indices:
         fields = MAP_FIELDS[:4]
-    if isinstance(fields, (list, tuple)):  # anything else is the core's to refuse, by name
-        fields = [current(f) for f in fields]
-    reason, maps = _core.workspace_map(d, g, None if fields is None else list(fields), norm, path)
+    names: list[str] | None = None
+    if fields is not None:
+        try:
+            given = list(fields)
+        except TypeError:
+            raise TypeError(f"fields must be a field name or a list of them (MAP_FIELDS), got "
+                            f"{type(fields).__name__} {fields!r}") from None
+        for k, f in enumerate(given):
+            if not isinstance(f, str):
+                raise TypeError(f"fields[{k}] must be a field name (a str of MAP_FIELDS), got "
+                                f"{type(f).__name__} {f!r}")
+        names = [current(f) for f in given]
+    reason, maps = _core.workspace_map(d, g, names, text("norm", norm, NORMS),
+                                       text("path", path, PATHS))
     return Workspace(d, g, reason, Columns(maps))
 
 
@@ -376,7 +382,7 @@ def global_indices(
     """
     d = _design_arg(design)
     g = Grid.paper() if grid is None else _grid_arg(grid)
-    r = _core.global_indices_of(d, g, norm, path)
+    r = _core.global_indices_of(d, g, text("norm", norm, NORMS), text("path", path, PATHS))
     return GlobalIndices(
         **_GlobalMeans._flat(r),
         LECI_range=(r["LECI_range"][0], r["LECI_range"][1]) if r["poses"] else None,
@@ -448,5 +454,5 @@ def exact_workspace(
     ([66.144, 97.436], 1251.1)
     """
     d = _design_arg(design)
-    r = _core.exact_workspace_of(d, None if y_max is None else _real("y_max", y_max))
+    r = _core.exact_workspace_of(d, None if y_max is None else real("y_max", y_max))
     return None if r is None else ExactWorkspace((r[0][0], r[0][1]), r[1])

@@ -101,6 +101,8 @@ def sweep(
     n = len(items)
     if n == 0:
         raise ValueError("designs is empty: give at least one design")
+    if isinstance(objectives, str):  # one objective named, not its letters (as workspace's fields)
+        objectives = [objectives]
     objs = [current(o) for o in (DEFAULT_OBJECTIVES if objectives is None else objectives)]
     if not objs:
         raise ValueError("objectives is empty: name at least one objective")
