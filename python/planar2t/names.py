@@ -11,8 +11,7 @@ determinant) are still accepted, with a :class:`DeprecationWarning`, until 0.3.
 
 >>> QUANTITIES["LER_TxTy"].label, QUANTITIES["LER_TxTy"].equation
 ('LER(Tx/Ty)', 'eq. 34')
->>> import sys
-import warnings
+>>> import warnings
 >>> with warnings.catch_warnings():
 ...     warnings.simplefilter("ignore", DeprecationWarning)
 ...     current("LER_Tx/Ty")
@@ -179,13 +178,13 @@ def _caller_level() -> int:
 def deprecated(old: str, new: str) -> None:
     """Warns that ``old`` is 0.1's spelling of ``new`` (a :class:`DeprecationWarning`).
 
+    The warning names the first line outside planar2t, the user's (however deep inside
+    planar2t the old spelling was read), so Python's default filters show it.
+
     Parameters
     ----------
     old, new : str
         The two spellings.
-
-    The warning names the first line outside planar2t, the user's (however deep inside
-    planar2t the old spelling was read), so Python's default filters show it.
 
     Returns
     -------
@@ -193,8 +192,7 @@ def deprecated(old: str, new: str) -> None:
 
     Examples
     --------
-    >>> import sys
-import warnings
+    >>> import warnings
     >>> with warnings.catch_warnings(record=True) as w:
     ...     warnings.simplefilter("always")
     ...     deprecated("GER_Tx/Ty", "GER_TxTy")
@@ -239,8 +237,7 @@ class Columns(dict[str, V]):
 
     Examples
     --------
-    >>> import sys
-import warnings
+    >>> import warnings
     >>> c = Columns({"LER_TxTy": 1.5})
     >>> with warnings.catch_warnings(record=True) as w:
     ...     warnings.simplefilter("always")
