@@ -82,7 +82,7 @@ def test_the_synthesis_docs_count_what_the_enumeration_finds() -> None:
     two_joint_r = sorted({lb for e in p2t.synthesize().excluded if e.dof == 1 for lb in e.limbs
                           if len(lb.replace("Pa", "A")) == 2 and "R" in lb})
     assert two_joint_r == ["PR", "RPa", "RR"]
-    assert "(RR, PR, RPa give" in text
+    assert "(RR, PR, RPa give" in text and "PP-RP:" not in text
 
 
 # -- the old spellings, for one release ---------------------------------------------------

@@ -360,11 +360,13 @@ def fk_perturbed(
 def jacobians(design: Design, x_P: float, y_P: float) -> tuple[_F, _F, _F]:
     """(J_Q, J_X, J) of eqs. 19–20 at a point, each (2, 2); joint limits not applied."""
 def singularity(design: Design, x_P: float, y_P: float, tol: float = 1e-9) -> _Singularity:
-    """(kind, cases, det_JQ, det_JX, margin) of the pose at a point (Sec. IV-A, Fig. 9)."""
+    """(kind, cases, det_JQ_normalised, det_JX_normalised, margin) of the pose at a point (Sec. IV-A,
+    Fig. 9)."""
 def classify_singularity(
     L2: float, L4: float, theta1: float, theta2: float, tol: float = 1e-9
 ) -> _Singularity:
-    """(kind, cases, det_JQ, det_JX, margin) of a configuration given by rod lengths (mm) and angles (rad)."""
+    """(kind, cases, det_JQ_normalised, det_JX_normalised, margin) of a configuration given by rod
+    lengths (mm) and angles (rad)."""
 def local_condition_index(design: Design, x_P: float, y_P: float) -> float:
     """LCI = ‖J‖_F ‖J⁻¹‖_F (eq. 23) at a point; independent of x_P."""
 def lci_closed_form(L2: float, L4: float, y_P: float) -> float:
@@ -390,12 +392,12 @@ def error_jacobian_batch(design: Design, points: Any) -> tuple[_F, _U]:
 def error_indices_batch(
     design: Design, points: Any, norm: str = "spectral"
 ) -> tuple[_F, _F, _F, _F, _F, _F, _F, _U]:
-    """LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_Tx/Ty, LER_Ty/Tx (N,) and the reason (N,)."""
+    """LECI, LEC_Tx, LEC_Ty, LEP_Tx, LEP_Ty, LER_TxTy, LER_TyTx (N,) and the reason (N,)."""
 def singularity_batch(
     design: Design, points: Any, tol: float = 1e-9
 ) -> tuple[_F, _F, _F, _F, _F, _U]:
-    """(kind code into SINGULARITY_KINDS, cases mask (bit k: letter 'a' + k), det_JQ, det_JX,
-    margin) (N,) and the reason (N,).
+    """(kind code into SINGULARITY_KINDS, cases mask (bit k: letter 'a' + k), det_JQ_normalised,
+    det_JX_normalised, margin) (N,) and the reason (N,).
     """
 def rod_clearance_batch(design: Design, points: Any) -> tuple[_F, _F, _F, _U]:
     """distance, eq22 (N,) and rods (N, 2, 3, 2, 2), mm, and the reason (N,)."""

@@ -381,6 +381,10 @@ def singularity(design: Design, x_P: float, y_P: float, *, tol: float = 1e-9) ->
     ------
     UnreachableError
         When a limb cannot reach the point.
+    ValueError
+        When ``tol`` is negative or not finite.
+    TypeError
+        When a coordinate is not a real number.
 
     Examples
     --------

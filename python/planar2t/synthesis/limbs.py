@@ -5,7 +5,7 @@ and their class for a motion pattern.
   (at least as many independent joints as the pattern's DOF: ``6 − 4 = 2`` for 2T);
 - *supporting*: some joint fails eqs. 5–7 (the "unqualified supporting legs" of the R class), but
   the limb's twist system contains the pattern, so a qualified limb can complete the constraint;
-- *rejected*: neither (e.g. RP: its twist system holds only one translation).
+- *rejected*: neither (e.g. PR: its twist system holds only one translation).
 
 Names follow the paper's convention, read off its lists (PaPP, RPP, PaRR, PRPa): joints that
 occur once come first, then repeated ones; ties in alphabet order. Limbs are ordered as the paper
