@@ -123,10 +123,18 @@ def test_an_unreachable_pose_names_its_constraints_in_json(capsys: pytest.Captur
 
 
 @pytest.mark.parametrize(("argv", "parameter"), [
-    (["ik", "110", "abc", "--json"], "Y"),
+    # argparse's refusals: a positional argument by the quantity its help names, not its metavar
+    (["ik", "110", "abc", "--json"], "y_P"),
+    (["fk", "66", "--json"], "x_B5"),
     (["ik", "110", "90", "--json", "--bogus"], None),
+    (["workspace", "--y-max", "abc", "--json"], "--y-max"),
+    # the CLI's own checks, by their option
     (["workspace", "--plot", "", "--json"], "--plot"),
     (["move", "111", "89", "--speed", "nan", "--json"], "--speed"),
+    # the core's value checks ("name = value: rule"), by the name they give
+    (["workspace", "--step", "0", "--json"], "step"),
+    (["singularity", "97.5", "80", "--tol", "-1", "--json"], "tol"),
+    (["ik", "nan", "90", "--json"], "x_P"),
 ])
 def test_bad_input_names_its_parameter_when_it_is_known(argv: list[str], parameter: str | None,
                                                         capsys: pytest.CaptureFixture[str]) -> None:

@@ -3,8 +3,8 @@ status. Every command of the CLI (analysis and robot) reports its failure throug
 that the text and the JSON forms say the same thing.
 
 The text form is ``planar2t: <what>: <message>``; the JSON form is one line,
-``{"error": <kind>, "message": <message>}`` plus ``"parameter"`` (the option or argument at
-fault) or ``"constraints"`` (the mechanism's violated constraints) when they are known.
+``{"error": <kind>, "message": <message>}`` plus ``"parameter"`` (the option, argument or
+parameter at fault: ``--step``, ``x_P``, ``L2``) or ``"constraints"`` (the mechanism's violated constraints) when they are known.
 """
 
 from __future__ import annotations
@@ -29,14 +29,28 @@ KINDS: dict[str, tuple[int | None, str]] = {
     "internal": (70, "internal error: "),
 }
 
-# argparse says "argument Y: ..." or "argument --step: ..."; our own checks start with the option.
-_PARAMETER = re.compile(r"^(?:argument (?P<arg>[^:\s]+(?:/[^:\s]+)*):|(?P<opt>--[a-z][\w-]*)\b)")
+# argparse says "argument Y: ...", "argument --step: ..." or "the following arguments are required:
+# XB5, ..."; our own checks start with the option; the core's (rust/src/error.rs, InvalidParameter)
+# with "name = value: rule".
+_PARAMETER = re.compile(
+    r"^(?:argument (?P<arg>[^:\s]+(?:/[^:\s]+)*):|the following arguments are required: (?P<req>[^,\s]+)"
+    r"|(?P<opt>--[a-z][\w-]*)\b|(?P<name>[A-Za-z_]\w*) = [^:]*:)")
+
+
+#: The positional arguments' metavars (``planar2t ik X Y``, ``fk XA5 XB5``, ``move X Y``, ``draw X Y``)
+#: and the quantities they are, as the help and the core's messages name them: a failure names
+#: ``x_P`` whether argparse (``argument X: ...``) or the core (``x_P = nan: ...``) refused it.
+QUANTITY_OF_METAVAR: dict[str, str] = {"X": "x_P", "Y": "y_P", "XA5": "x_A5", "XB5": "x_B5"}
 
 
 def parameter_of(message: str) -> str | None:
-    """The option or argument a bad-input message names first, or None."""
+    """The option (``--step``), argument (``x_P``) or parameter (``L2``) a bad-input message
+    names first, or None."""
     m = _PARAMETER.match(message)
-    return None if m is None else m.group("arg") or m.group("opt")
+    if m is None:
+        return None
+    name = m.group("arg") or m.group("req") or m.group("opt") or m.group("name")
+    return QUANTITY_OF_METAVAR.get(name, name)
 
 
 def fail(as_json: bool, kind: Kind, message: str, *, code: int | None = None,
