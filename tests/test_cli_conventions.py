@@ -209,6 +209,19 @@ def test_every_argument_has_help_and_every_default_is_shown(command: str) -> Non
             assert "default" in a.help, (command, a.option_strings, a.help)
 
 
+@pytest.mark.parametrize("command", sorted(_subparsers()))
+def test_every_type_is_a_named_function(command: str) -> None:
+    # argparse's message is "invalid <type's __name__> value": a lambda's says "<lambda>".
+    for a in _subparsers()[command]._actions:
+        assert getattr(a.type, "__name__", "") != "<lambda>", (command, a.option_strings or a.dest)
+
+
+def test_a_bad_y_max_says_what_is_expected(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["workspace", "--y-max", "abc"]) == 2
+    err = capsys.readouterr().err
+    assert "lambda" not in err and "a number of mm or 'none', got 'abc'" in err, err
+
+
 def test_indices_without_a_y_cap_says_nothing_of_none(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["indices", "--y-max", "none", "--step", "10"]) == 0
     out = capsys.readouterr().out

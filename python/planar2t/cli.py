@@ -336,6 +336,17 @@ def _no_limits(p: argparse.ArgumentParser) -> None:
                    "check_limits=False in the API)")
 
 
+def _mm_or_none(text: str) -> float | None:
+    """``--y-max``'s value: a number of mm, or ``none`` for no cap."""
+    if text == "none":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        # argparse would say "invalid _mm_or_none value"; this says what is expected.
+        raise argparse.ArgumentTypeError(f"expected a number of mm or 'none', got {text!r}") from None
+
+
 def _grid_options(p: argparse.ArgumentParser, y_max: float | None) -> None:
     p.add_argument("--step", type=float, default=1.0, help="grid step (mm, default 1)")
     p.add_argument(
@@ -346,7 +357,7 @@ def _grid_options(p: argparse.ArgumentParser, y_max: float | None) -> None:
     )
     p.add_argument(
         "--y-max",
-        type=lambda s: None if s == "none" else float(s),
+        type=_mm_or_none,
         default=y_max,
         help="cap on y_P (mm, or 'none'; default "
         + (f"{y_max:g}: the paper's unstated cap, ERRATA 8)" if y_max is not None
