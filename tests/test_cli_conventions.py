@@ -205,8 +205,18 @@ def test_every_argument_has_help_and_every_default_is_shown(command: str) -> Non
         if a.help == argparse.SUPPRESS or isinstance(a, _FLAGS):
             continue
         assert a.help, (command, a.dest)
-        if a.option_strings and a.default is not None:  # None: the option's absence, said in words
+        # None: the option's absence, said in words; but an option of choices always makes one.
+        if a.option_strings and (a.default is not None or a.choices is not None):
             assert "default" in a.help, (command, a.option_strings, a.help)
+
+
+@pytest.mark.parametrize(("command", "default"), [
+    ("home", "default declared"), ("move", "default: stored with --port, declared on the emulator"),
+    ("run", "default: stored with --port, declared on the emulator")])
+def test_the_help_of_home_gives_its_real_default(command: str, default: str) -> None:
+    # hardware_cli._homing's choice when --home is absent
+    home = next(a for a in _subparsers()[command]._actions if "--home" in a.option_strings)
+    assert home.help is not None and default in home.help, home.help
 
 
 @pytest.mark.parametrize("command", sorted(_subparsers()))

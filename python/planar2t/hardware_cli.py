@@ -387,7 +387,7 @@ def _check_options(args: argparse.Namespace) -> None:
         _writable("--animate", args.animate, makes_dirs=True)
 
 
-def _options(p: argparse.ArgumentParser) -> None:
+def _options(p: argparse.ArgumentParser, command: str) -> None:
     p.add_argument("--port", metavar="URL", help="serial port or pyserial URL (default: the emulator)")
     p.add_argument("--baud", type=int, default=57600, help="baud rate (default 57600, the factory default)")
     p.add_argument("--ids", type=int, nargs=2, default=[1, 2], metavar=("ID_A", "ID_B"),
@@ -396,8 +396,9 @@ def _options(p: argparse.ArgumentParser) -> None:
                    help="+1/-1: direction of positive pulses along +x, per axis (default 1 1)")
     p.add_argument("--home", choices=["declared", "stops", "stored"],
                    help="homing: 'declared' (the carriages are at --at now), 'stops' (hard "
-                        "stops) or 'stored' (the home saved by `planar2t home`; the default of "
-                        "move and run with --port)")
+                        "stops) or 'stored' (the home saved by `planar2t home`) ("
+                        + ("default declared)" if command == "home" else
+                           "default: stored with --port, declared on the emulator)"))
     p.add_argument("--state", metavar="FILE", type=Path,
                    help="home state file (default $PLANAR2T_STATE or "
                         "~/.local/state/planar2t/homes.json)")
@@ -475,14 +476,14 @@ def add_hardware_commands(subparsers: Any) -> None:
     """Registers ``home``, ``move``, ``run`` and ``emulator`` on an argparse ``subparsers``
     object."""
     p = subparsers.add_parser("home", help="home the two lead screws (declared or hard stops)")
-    _options(p)
+    _options(p, "home")
     p.set_defaults(func=_guard(cmd_home))
 
     p = subparsers.add_parser("move", help="move the platform to X Y (mm, model frame)")
     p.add_argument("x", type=float, metavar="X", help="x_P of the goal (mm, model frame)")
     p.add_argument("y", type=float, metavar="Y", help="y_P of the goal (mm, model frame)")
     p.add_argument("--speed", type=float, default=1.0, help="platform speed, mm/s (default 1)")
-    _options(p)
+    _options(p, "move")
     p.set_defaults(func=_guard(cmd_move))
 
     p = subparsers.add_parser("run", help="run the circle of Sec. V (or a CSV path t,x,y) and log it")
@@ -494,7 +495,7 @@ def add_hardware_commands(subparsers: Any) -> None:
                    help="write the Fig. 15/16 figure: FILE.png/.svg/.pdf, or into DIR as PNG")
     p.add_argument("--animate", metavar="FILE", type=_animation_file,
                    help="write the run animated, desired vs measured (.gif; .mp4 with ffmpeg)")
-    _options(p)
+    _options(p, "run")
     p.set_defaults(func=_guard(cmd_run))
 
     p = subparsers.add_parser("emulator", help="serve an emulated robot on a pty (prints its path)")
