@@ -346,6 +346,14 @@ def test_q_turns_the_terminal_progress_off(monkeypatch: pytest.MonkeyPatch) -> N
     assert term.getvalue() == ""
 
 
+@pytest.mark.parametrize("argv", [["-v", "-q"], ["-q", "-vv"], ["--verbose", "--quiet"]])
+def test_v_and_q_together_are_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([*argv, "ik", "110", "90"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("planar2t: error: ") and "not allowed with" in err, err
+    assert len(err.splitlines()) == 1
+
+
 def test_bus_retries_and_faults_are_logged(caplog: pytest.LogCaptureFixture) -> None:
     from planar2t.dynamixel import Bus, Emulator, Fault, NoStatusError
 

@@ -418,11 +418,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"planar2t {__version__}")
     # Before the command (`planar2t -v home`): their own names, as `report --quiet` is another option.
-    parser.add_argument("-v", "--verbose", dest="log_verbose", action="count", default=0,
-                        help="log to stderr: -v what is done (homing phases, retries, sweeps, "
-                        "report sections), -vv every detail (default: silent)")
-    parser.add_argument("-q", "--quiet", dest="log_quiet", action="store_true",
-                        help="no progress on stderr, only the failure line")
+    # Exclusive: "log every detail" and "print nothing but the failure" cannot both hold.
+    loudness = parser.add_mutually_exclusive_group()
+    loudness.add_argument("-v", "--verbose", dest="log_verbose", action="count", default=0,
+                          help="log to stderr: -v what is done (homing phases, retries, sweeps, "
+                          "report sections), -vv every detail (default: silent)")
+    loudness.add_argument("-q", "--quiet", dest="log_quiet", action="store_true",
+                          help="no progress on stderr, only the failure line (not with -v)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("report", help="reproduce the paper: an HTML/Markdown report folder")
