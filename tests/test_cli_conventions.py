@@ -396,14 +396,37 @@ def test_the_report_logs_one_line_per_section(caplog: pytest.LogCaptureFixture) 
 
 # -- the step log -----------------------------------------------------------------------------
 
-def test_the_step_log_writes_step_as_an_integer(tmp_path: Path) -> None:
+#: The log's counts, by their meaning (COLUMNS' comment): the step, pulses, the read's packets.
+COUNTS = ("step", "desired_pulses_1", "desired_pulses_2", "present_pulses_1", "present_pulses_2",
+          "goal_pulses_1", "goal_pulses_2", "read_attempts")
+
+
+def test_the_step_log_writes_every_count_as_an_integer(tmp_path: Path) -> None:
     n = 3
-    cols = {name: np.arange(n, dtype=np.float64) + (0.5 if name != "step" else 0.0) for name in COLUMNS}
+    cols = {name: np.arange(n, dtype=np.float64) + (840.0 if name in COUNTS else 0.5) for name in COLUMNS}
     result = ExperimentResult(cols, {"steps_planned": n}, True, None)
     path = tmp_path / "log.csv"
     result.to_csv(path)
-    rows = [line for line in path.read_text().splitlines() if not line.startswith("#")]
-    assert rows[0].split(",")[0] == "step"
-    assert [r.split(",")[0] for r in rows[1:]] == ["0", "1", "2"]
-    assert rows[1].split(",")[1] == "0.5"  # the other columns stay floats
-    assert ExperimentResult.from_csv(path).steps == n
+    rows = [line.split(",") for line in path.read_text().splitlines() if not line.startswith("#")]
+    header, first = rows[0], rows[1]
+    for name in COUNTS:
+        assert first[header.index(name)] == "840", name
+    assert first[header.index("t")] == "0.5"  # the other columns stay floats
+    back = ExperimentResult.from_csv(path)
+    assert back.steps == n
+    for name in COLUMNS:
+        np.testing.assert_array_equal(back[name], cols[name])
+
+
+def test_a_log_with_counts_written_as_floats_still_reads(tmp_path: Path) -> None:
+    # Before the counts were integers: "842.0"; and before read_attempts existed: no such column.
+    names = [c for c in COLUMNS if c != "read_attempts"]
+    path = tmp_path / "old.csv"
+    path.write_text('# steps_planned: 1\n' + ",".join(names) + "\n"
+                    + ",".join("842.0" if c in COUNTS else "0.25" for c in names) + "\n")
+    back = ExperimentResult.from_csv(path)
+    assert back.completed and back["goal_pulses_1"][0] == 842.0 and back["t"][0] == 0.25
+    assert np.isnan(back["read_attempts"][0])
+    back.to_csv(tmp_path / "again.csv")  # the missing count stays missing ("nan"), not an error
+    again = ExperimentResult.from_csv(tmp_path / "again.csv")
+    assert again["desired_pulses_1"][0] == 842.0 and np.isnan(again["read_attempts"][0])

@@ -58,8 +58,10 @@ COLUMNS = (
 )
 #: Columns a log written before they existed may lack (filled with NaN when read).
 _LATER_COLUMNS = ("read_attempts",)
-#: Where the step count sits in a row: written as an integer.
-_STEP = COLUMNS.index("step")
+#: Where the counts sit in a row (the step, the servos' pulses, the read's packets): written as
+#: integers.
+_INTEGERS = frozenset(i for i, n in enumerate(COLUMNS)
+                      if n in ("step", "read_attempts") or "_pulses_" in n)
 
 #: Table 3 of the paper (mm), from the module of printed values.
 PAPER_TABLE3: dict[str, dict[str, float]] = table3()
@@ -244,8 +246,10 @@ class _LogWriter:
             raise LogError(self.path, e) from None
 
     def row(self, values: list[float]) -> None:
-        # The step is a count: "3", not "3.0", so that a reader's integer parse takes it.
-        cells = [str(int(v)) if i == _STEP else repr(float(v)) for i, v in enumerate(values)]
+        # A count is written "842", not "842.0", so that a reader's integer parse takes it; one
+        # that is not a whole number (NaN: an old log's missing read_attempts) keeps every digit.
+        cells = [str(int(v)) if i in _INTEGERS and float(v).is_integer() else repr(float(v))
+                 for i, v in enumerate(values)]
         self._write(lambda: self.w.writerow(cells))
 
     def trailer(self, error: str) -> None:
