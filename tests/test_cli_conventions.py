@@ -12,6 +12,7 @@ import logging
 import re
 import subprocess
 import sys
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +23,7 @@ from test_cli_exits import CASES as EXIT_CASES
 from test_cli_exits import no_computation  # noqa: F401 (the fixture, asked for by name)
 
 import planar2t as p2t
-from planar2t import _failure
+from planar2t import _failure, exploration_cli
 from planar2t.cli import build_parser, main
 from planar2t.experiment import COLUMNS, ExperimentResult
 
@@ -217,6 +218,20 @@ def test_the_help_of_home_gives_its_real_default(command: str, default: str) -> 
     # hardware_cli._homing's choice when --home is absent
     home = next(a for a in _subparsers()[command]._actions if "--home" in a.option_strings)
     assert home.help is not None and default in home.help, home.help
+
+
+def test_the_help_of_sweep_describes_the_configuration(tmp_path: Path) -> None:
+    text = _subparsers()["sweep"].format_help()
+    for section in exploration_cli._SECTIONS:
+        assert f"[{section}]" in text, section
+    for section, keys in exploration_cli._KEYS.items():
+        for key in keys:
+            assert re.search(rf"\b{key}\b", text), (section, key)
+    # Its example is a configuration the command takes.
+    example = text.split("example:\n", 1)[1]
+    (tmp_path / "sweep.toml").write_text(textwrap.dedent(example))
+    cfg = exploration_cli.load_config(tmp_path / "sweep.toml")
+    assert set(cfg.senses) == {"area_mm2", "GEC_Tx"}
 
 
 @pytest.mark.parametrize("command", sorted(_subparsers()))

@@ -420,10 +420,37 @@ def run_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+#: ``sweep --help``'s summary of the configuration (the module's docstring and
+#: docs/exploration.md give the whole of it); its example is a valid configuration.
+CONFIG_HELP = """\
+configuration (TOML; sections, all optional but [parameters] and [objectives]):
+  [sampling]     method = "grid" (default) or "lhs" with n = designs and seed (default 0)
+  [parameters]   design parameters to vary: values = [...], or range = [low, high] with num
+                 (grid); range = [low, high] (lhs)
+  [constraints]  other parameters as expressions of those, e.g. L4 = "L2"
+  [base]         keys of a design file for the rest (default: the paper's prototype)
+  [grid]         each design's pose grid: step, x_anchor, y_anchor, y_max (mm; default 1,
+                 0.5, 0, none)
+  [objectives]   at least two columns of the Pareto front, each "min" or "max"
+  [executor]     kind = "inprocess" (default), "processes" or "dask"; workers, chunksize;
+                 dask: address and connect_timeout (s, default 5)
+
+example:
+  [parameters]
+  L2 = { range = [90, 130], num = 5 }
+  [constraints]
+  L4 = "L2"
+  [objectives]
+  area_mm2 = "max"
+  GEC_Tx = "min"
+"""
+
+
 def add_sweep_command(subparsers: Any) -> argparse.ArgumentParser:
     """Adds ``sweep CONFIG.toml --out DIR`` to a ``planar2t`` sub-parser set."""
-    p = subparsers.add_parser("sweep", help="dimensional sweep with Pareto front (see docs/exploration.md)")
-    p.add_argument("config", help="sweep configuration (TOML)")
+    p = subparsers.add_parser("sweep", help="dimensional sweep with Pareto front (see docs/exploration.md)",
+                              epilog=CONFIG_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("config", metavar="CONFIG.toml", help="sweep configuration (TOML; its format below)")
     p.add_argument("--out", required=True,
                    help="output directory (table, Pareto front, figure, partial results)")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
