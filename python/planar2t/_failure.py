@@ -4,7 +4,8 @@ that the text and the JSON forms say the same thing.
 
 The text form is ``planar2t: <what>: <message>``; the JSON form is one line,
 ``{"error": <kind>, "message": <message>}`` plus ``"parameter"`` (the option, argument or
-parameter at fault: ``--step``, ``x_P``, ``L2``) or ``"constraints"`` (the mechanism's violated constraints) when they are known.
+parameter at fault: ``--step``, ``x_P``, ``L2``) or ``"constraints"`` (the mechanism's violated
+constraints) when they are known.
 """
 
 from __future__ import annotations
