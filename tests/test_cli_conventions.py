@@ -12,6 +12,7 @@ import logging
 import re
 import subprocess
 import sys
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +23,7 @@ from test_cli_exits import CASES as EXIT_CASES
 from test_cli_exits import no_computation  # noqa: F401 (the fixture, asked for by name)
 
 import planar2t as p2t
-from planar2t import _failure
+from planar2t import _failure, exploration_cli
 from planar2t.cli import build_parser, main
 from planar2t.experiment import COLUMNS, ExperimentResult
 
@@ -123,10 +124,18 @@ def test_an_unreachable_pose_names_its_constraints_in_json(capsys: pytest.Captur
 
 
 @pytest.mark.parametrize(("argv", "parameter"), [
-    (["ik", "110", "abc", "--json"], "Y"),
+    # argparse's refusals: a positional argument by the quantity its help names, not its metavar
+    (["ik", "110", "abc", "--json"], "y_P"),
+    (["fk", "66", "--json"], "x_B5"),
     (["ik", "110", "90", "--json", "--bogus"], None),
+    (["workspace", "--y-max", "abc", "--json"], "--y-max"),
+    # the CLI's own checks, by their option
     (["workspace", "--plot", "", "--json"], "--plot"),
     (["move", "111", "89", "--speed", "nan", "--json"], "--speed"),
+    # the core's value checks ("name = value: rule"), by the name they give
+    (["workspace", "--step", "0", "--json"], "step"),
+    (["singularity", "97.5", "80", "--tol", "-1", "--json"], "tol"),
+    (["ik", "nan", "90", "--json"], "x_P"),
 ])
 def test_bad_input_names_its_parameter_when_it_is_known(argv: list[str], parameter: str | None,
                                                         capsys: pytest.CaptureFixture[str]) -> None:
@@ -197,8 +206,45 @@ def test_every_argument_has_help_and_every_default_is_shown(command: str) -> Non
         if a.help == argparse.SUPPRESS or isinstance(a, _FLAGS):
             continue
         assert a.help, (command, a.dest)
-        if a.option_strings and a.default is not None:  # None: the option's absence, said in words
+        # None: the option's absence, said in words; but an option of choices always makes one.
+        if a.option_strings and (a.default is not None or a.choices is not None):
             assert "default" in a.help, (command, a.option_strings, a.help)
+
+
+@pytest.mark.parametrize(("command", "default"), [
+    ("home", "default declared"), ("move", "default: stored with --port, declared on the emulator"),
+    ("run", "default: stored with --port, declared on the emulator")])
+def test_the_help_of_home_gives_its_real_default(command: str, default: str) -> None:
+    # hardware_cli._homing's choice when --home is absent
+    home = next(a for a in _subparsers()[command]._actions if "--home" in a.option_strings)
+    assert home.help is not None and default in home.help, home.help
+
+
+def test_the_help_of_sweep_describes_the_configuration(tmp_path: Path) -> None:
+    text = _subparsers()["sweep"].format_help()
+    for section in exploration_cli._SECTIONS:
+        assert f"[{section}]" in text, section
+    for section, keys in exploration_cli._KEYS.items():
+        for key in keys:
+            assert re.search(rf"\b{key}\b", text), (section, key)
+    # Its example is a configuration the command takes.
+    example = text.split("example:\n", 1)[1]
+    (tmp_path / "sweep.toml").write_text(textwrap.dedent(example))
+    cfg = exploration_cli.load_config(tmp_path / "sweep.toml")
+    assert set(cfg.senses) == {"area_mm2", "GEC_Tx"}
+
+
+@pytest.mark.parametrize("command", sorted(_subparsers()))
+def test_every_type_is_a_named_function(command: str) -> None:
+    # argparse's message is "invalid <type's __name__> value": a lambda's says "<lambda>".
+    for a in _subparsers()[command]._actions:
+        assert getattr(a.type, "__name__", "") != "<lambda>", (command, a.option_strings or a.dest)
+
+
+def test_a_bad_y_max_says_what_is_expected(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["workspace", "--y-max", "abc"]) == 2
+    err = capsys.readouterr().err
+    assert "lambda" not in err and "a number of mm or 'none', got 'abc'" in err, err
 
 
 def test_indices_without_a_y_cap_says_nothing_of_none(capsys: pytest.CaptureFixture[str]) -> None:
@@ -315,6 +361,14 @@ def test_q_turns_the_terminal_progress_off(monkeypatch: pytest.MonkeyPatch) -> N
     assert term.getvalue() == ""
 
 
+@pytest.mark.parametrize("argv", [["-v", "-q"], ["-q", "-vv"], ["--verbose", "--quiet"]])
+def test_v_and_q_together_are_bad_input(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([*argv, "ik", "110", "90"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("planar2t: error: ") and "not allowed with" in err, err
+    assert len(err.splitlines()) == 1
+
+
 def test_bus_retries_and_faults_are_logged(caplog: pytest.LogCaptureFixture) -> None:
     from planar2t.dynamixel import Bus, Emulator, Fault, NoStatusError
 
@@ -357,14 +411,37 @@ def test_the_report_logs_one_line_per_section(caplog: pytest.LogCaptureFixture) 
 
 # -- the step log -----------------------------------------------------------------------------
 
-def test_the_step_log_writes_step_as_an_integer(tmp_path: Path) -> None:
+#: The log's counts, by their meaning (COLUMNS' comment): the step, pulses, the read's packets.
+COUNTS = ("step", "desired_pulses_1", "desired_pulses_2", "present_pulses_1", "present_pulses_2",
+          "goal_pulses_1", "goal_pulses_2", "read_attempts")
+
+
+def test_the_step_log_writes_every_count_as_an_integer(tmp_path: Path) -> None:
     n = 3
-    cols = {name: np.arange(n, dtype=np.float64) + (0.5 if name != "step" else 0.0) for name in COLUMNS}
+    cols = {name: np.arange(n, dtype=np.float64) + (840.0 if name in COUNTS else 0.5) for name in COLUMNS}
     result = ExperimentResult(cols, {"steps_planned": n}, True, None)
     path = tmp_path / "log.csv"
     result.to_csv(path)
-    rows = [line for line in path.read_text().splitlines() if not line.startswith("#")]
-    assert rows[0].split(",")[0] == "step"
-    assert [r.split(",")[0] for r in rows[1:]] == ["0", "1", "2"]
-    assert rows[1].split(",")[1] == "0.5"  # the other columns stay floats
-    assert ExperimentResult.from_csv(path).steps == n
+    rows = [line.split(",") for line in path.read_text().splitlines() if not line.startswith("#")]
+    header, first = rows[0], rows[1]
+    for name in COUNTS:
+        assert first[header.index(name)] == "840", name
+    assert first[header.index("t")] == "0.5"  # the other columns stay floats
+    back = ExperimentResult.from_csv(path)
+    assert back.steps == n
+    for name in COLUMNS:
+        np.testing.assert_array_equal(back[name], cols[name])
+
+
+def test_a_log_with_counts_written_as_floats_still_reads(tmp_path: Path) -> None:
+    # Before the counts were integers: "842.0"; and before read_attempts existed: no such column.
+    names = [c for c in COLUMNS if c != "read_attempts"]
+    path = tmp_path / "old.csv"
+    path.write_text('# steps_planned: 1\n' + ",".join(names) + "\n"
+                    + ",".join("842.0" if c in COUNTS else "0.25" for c in names) + "\n")
+    back = ExperimentResult.from_csv(path)
+    assert back.completed and back["goal_pulses_1"][0] == 842.0 and back["t"][0] == 0.25
+    assert np.isnan(back["read_attempts"][0])
+    back.to_csv(tmp_path / "again.csv")  # the missing count stays missing ("nan"), not an error
+    again = ExperimentResult.from_csv(tmp_path / "again.csv")
+    assert again["desired_pulses_1"][0] == 842.0 and np.isnan(again["read_attempts"][0])

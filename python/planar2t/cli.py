@@ -337,6 +337,17 @@ def _no_limits(p: argparse.ArgumentParser) -> None:
                    "check_limits=False in the API)")
 
 
+def _mm_or_none(text: str) -> float | None:
+    """``--y-max``'s value: a number of mm, or ``none`` for no cap."""
+    if text == "none":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        # argparse would say "invalid _mm_or_none value"; this says what is expected.
+        raise argparse.ArgumentTypeError(f"expected a number of mm or 'none', got {text!r}") from None
+
+
 def _grid_options(p: argparse.ArgumentParser, y_max: float | None) -> None:
     p.add_argument("--step", type=float, default=1.0, help="grid step (mm, default 1)")
     p.add_argument(
@@ -347,7 +358,7 @@ def _grid_options(p: argparse.ArgumentParser, y_max: float | None) -> None:
     )
     p.add_argument(
         "--y-max",
-        type=lambda s: None if s == "none" else float(s),
+        type=_mm_or_none,
         default=y_max,
         help="cap on y_P (mm, or 'none'; default "
         + (f"{y_max:g}: the paper's unstated cap, ERRATA 8)" if y_max is not None
@@ -408,11 +419,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"planar2t {__version__}")
     # Before the command (`planar2t -v home`): their own names, as `report --quiet` is another option.
-    parser.add_argument("-v", "--verbose", dest="log_verbose", action="count", default=0,
-                        help="log to stderr: -v what is done (homing phases, retries, sweeps, "
-                        "report sections), -vv every detail (default: silent)")
-    parser.add_argument("-q", "--quiet", dest="log_quiet", action="store_true",
-                        help="no progress on stderr, only the failure line")
+    # Exclusive: "log every detail" and "print nothing but the failure" cannot both hold.
+    loudness = parser.add_mutually_exclusive_group()
+    loudness.add_argument("-v", "--verbose", dest="log_verbose", action="count", default=0,
+                          help="log to stderr: -v what is done (homing phases, retries, sweeps, "
+                          "report sections), -vv every detail (default: silent)")
+    loudness.add_argument("-q", "--quiet", dest="log_quiet", action="store_true",
+                          help="no progress on stderr, only the failure line (not with -v)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("report", help="reproduce the paper: an HTML/Markdown report folder")
