@@ -34,12 +34,13 @@ import numpy.typing as npt
 
 from ._core import Design
 from .kinematics import ik_batch, reason_names
+from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class Trajectory:
+class Trajectory(Result):
     """A platform path on a schedule: N points at equally spaced times.
 
     Parameters

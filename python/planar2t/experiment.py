@@ -100,7 +100,7 @@ class RMSE(Result):
 
 
 @dataclass(frozen=True)
-class ExperimentResult:
+class ExperimentResult(Result):
     """The log of a run: one array per column of :data:`COLUMNS`.
 
     Parameters

@@ -34,6 +34,7 @@ import numpy.typing as npt
 
 from .family import DEG, Footprint, dimension, limb_joints
 from .mechanism import SINGULARITY_MARGIN, global_indices
+from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -198,7 +199,7 @@ class _Cache:
 
 
 @dataclass(frozen=True)
-class Front:
+class Front(Result):
     """The non-dominated candidates of one topology's optimisation (:func:`optimise`).
 
     ``X`` (n, d) holds the candidates' variables (mm, rad) in the order of ``variables``,

@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 from .._core import Design
 from .._files import shown
+from ..results import Result
 from .expressions import _evaluate, _parse_constraint
 from .parameters import (
     PARAMETERS,
@@ -30,7 +31,7 @@ FloatArray = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class DesignSamples:
+class DesignSamples(Result):
     """Sampled design parameters: one (n,) column per name of :data:`PARAMETERS` (mm). The
     other parameters (angle ranges, limb planes) come from ``base``; the slider strokes follow
     the lengths by the paper's rule (``Design(L1=…, …)``).
@@ -56,7 +57,28 @@ class DesignSamples:
         return len(self.columns["L1"])
 
     def row(self, k: int) -> dict[str, Any]:
-        """The parameters of design ``k``."""
+        """The parameters of design ``k``: one row of the sweep's table, by parameter name.
+
+        A mapping and not the :class:`Design` on purpose: a parameter set that breaks a rule of
+        :class:`Design` has no Design (:meth:`design` gives None) but still has its row in the
+        sweep's table, and the sweep keys its results and its resume file by these values.
+
+        Parameters
+        ----------
+        k : int
+            The design's index, 0 <= k < len(self).
+
+        Returns
+        -------
+        dict of str to float
+            ``{name: value}`` for every name of :data:`PARAMETERS` (mm): the keyword arguments
+            of ``Design(...)``.
+
+        Examples
+        --------
+        >>> grid_designs({"L2": [100, 110]}).row(1)["L2"]
+        110.0
+        """
         return {p: float(self.columns[p][k]) for p in PARAMETERS}
 
     def design(self, k: int) -> Design | None:

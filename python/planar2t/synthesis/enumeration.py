@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 import numpy.random  # noqa: F401 - loaded now: a Ctrl-C inside its lazy import is lost
 
+from ..results import Result
 from .joints import JointQualification, parse_alphabet, qualify_joint
 from .limbs import Limb, analyse_limb, joint_combinations
 from .mechanisms import Mechanism, analyse_mechanism, mechanism_name
@@ -42,7 +43,7 @@ MAX_CANDIDATES = 20000
 
 
 @dataclass(frozen=True)
-class Exclusion:
+class Exclusion(Result):
     """A candidate mechanism that is not a solution, and why.
 
     Examples
@@ -61,7 +62,7 @@ class Exclusion:
 
 
 @dataclass(frozen=True)
-class Synthesis:
+class Synthesis(Result):
     """The result of a type synthesis run (:func:`synthesize`).
 
     Holds the pattern and the run's settings, the qualification of each joint type, every
@@ -114,13 +115,20 @@ class Synthesis:
         raise KeyError(name)
 
     def records(self) -> list[dict[str, Any]]:
-        """One plain dict per mechanism (the ``--json`` output)."""
+        """The rows of the synthesis table: one row of synthesis.csv / synthesis.json per
+        mechanism (:func:`mechanism_record`), the ``--json`` output of ``planar2t synthesis``.
+
+        Table rows, not results: their format is the files' (:meth:`to_dict` gives the result).
+        """
         return [mechanism_record(m) for m in self.mechanisms]
 
 
 def mechanism_record(m: Mechanism) -> dict[str, Any]:
-    """A mechanism as plain data: name, group, limbs, platform_twist, dof, loop_mobility, idle_dof
-    and the terms behind them.
+    """One row of synthesis.csv (and one object of synthesis.json): a mechanism's name, group,
+    limbs, platform_twist, dof, loop_mobility, idle_dof and the terms behind them.
+
+    A row of the synthesis table, in the files' documented format, not a result: the mechanism
+    itself is the result (``m.to_dict()`` gives all its fields).
 
     Parameters
     ----------
@@ -130,7 +138,8 @@ def mechanism_record(m: Mechanism) -> dict[str, Any]:
     Returns
     -------
     dict of str to Any
-        JSON-ready values (the ``--json`` output of ``planar2t synthesis``).
+        The row: JSON-ready values, lists for the limbs and twists (the ``--json`` output of
+        ``planar2t synthesis``; :data:`planar2t.synthesis.tables.CSV_COLUMNS` joins them).
 
     Examples
     --------

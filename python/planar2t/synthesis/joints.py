@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..results import Result
 from . import screw
 
 #: Half the side of the square (mm) in which R axes are placed.
@@ -167,7 +168,7 @@ CANONICAL_WRENCHES: dict[str, NDArray[np.float64]] = {
 
 
 @dataclass(frozen=True)
-class JointQualification:
+class JointQualification(Result):
     """The result of eqs. 5–7 for one joint type: does every constraint wrench of the platform do
     zero virtual work on the joint's twist, at every sampled configuration?
 

@@ -26,6 +26,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ..results import Result
 from . import screw
 from .joints import JointQualification, sample_limb_twists
 from .motion import MotionPattern
@@ -101,7 +102,7 @@ def joint_combinations(
 
 
 @dataclass(frozen=True)
-class Limb:
+class Limb(Result):
     """One limb: its joints, its systems at a generic configuration and its class.
 
     ``kind`` is ``"qualified"`` (all its joints pass eqs. 5–7), ``"supporting"`` or

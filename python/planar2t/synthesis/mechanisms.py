@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ..results import Result
 from . import screw
 from .joints import sample_limb_twists
 from .limbs import Limb, motion_type
@@ -29,7 +30,7 @@ from .motion import MotionPattern
 
 
 @dataclass(frozen=True)
-class Mobility:
+class Mobility(Result):
     """The terms of the modified Grübler–Kutzbach formula and the numerical mobility.
 
     Examples
@@ -56,7 +57,7 @@ class Mobility:
 
 
 @dataclass(frozen=True)
-class Mechanism:
+class Mechanism(Result):
     """A parallel mechanism with predefined base and platform, at generic configurations.
 
     ``twists`` (DOF, 6) is the platform's twist system at one sampled configuration.

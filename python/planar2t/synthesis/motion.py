@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ..results import Result
 from . import screw
 
 #: The elementary motions, in canonical order, with their twists [s; s0].
@@ -34,7 +35,7 @@ MOTIONS: dict[str, NDArray[np.float64]] = {
 
 
 @dataclass(frozen=True)
-class MotionPattern:
+class MotionPattern(Result):
     """A platform motion pattern: labels, twist system (eq. 2), constraint wrenches (eq. 3).
 
     Build one with :meth:`parse`; ``twists`` (dof, 6) and ``wrenches`` (6 − dof, 6) are

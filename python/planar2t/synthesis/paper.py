@@ -14,6 +14,7 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from ..results import Result
 from .enumeration import Synthesis
 
 #: Fig. 2 and the text: the qualified limbs with two joints, as printed.
@@ -72,7 +73,7 @@ def mechanism_key(name: str) -> tuple[tuple[tuple[str, int], ...], ...]:
 
 
 @dataclass(frozen=True)
-class Difference:
+class Difference(Result):
     """One comparison item: what the paper prints, what is computed, and whether they agree.
 
     Examples
