@@ -3,6 +3,7 @@ per-topology driver resumes from its cache, and the prototype's verdict is compu
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -63,15 +64,52 @@ def test_optimise_resumes_from_its_cache(tmp_path: Path) -> None:
 def test_the_prototypes_verdict() -> None:
     p = op.prototype_point()
     # The prototype's singularity-free workspace: its area on the 5 mm grid, LCI ≥ 2 (eq. 25).
-    assert p["area_mm2"] > 1000 and p["mean_LCI"] > 2.0
+    assert isinstance(p, op.Objectives)
+    assert p.area_mm2 == p.conditioned * op.STEP**2 > 1000 and p.mean_LCI > 2.0
     front = op.Front(
-        "PPa-PPa", ("rod_A",), np.array([[90.0]]), np.array([[p["area_mm2"] * 2, 2.1, 1.0]]), 1, (1, -1)
+        "PPa-PPa", ("rod_A",), np.array([[90.0]]), np.array([[p.area_mm2 * 2, 2.1, 1.0]]), 1, (1, -1)
     )
     v = op.verdict({"PPa-PPa": front}, p)
-    assert v["dominated_by"] == 1 and v["best_per_objective"]["area_mm2"]["topology"] == "PPa-PPa"
+    assert v.dominated_by == 1 and v.front_size == 1
+    assert v.best_per_objective["area_mm2"].topology == "PPa-PPa"
+    assert v.best_dominating == {"rod_A": 90.0, "area_mm2": p.area_mm2 * 2, "mean_LCI": 2.1, "GEC_max": 1.0}
     assert op.dominates([2.0, 1.0, 1.0], [1.0, 1.0, 1.0]) and not op.dominates(
         [1.0, 1.0, 1.0], [1.0, 1.0, 1.0]
     )
+    # Without a PPa-PPa front there is nothing to dominate the prototype.
+    other = op.verdict({"PP-PP": dataclasses.replace(front, name="PP-PP")}, p)
+    assert other.front_size is None and other.dominated_by is None and other.best_dominating is None
+    assert other.best_per_objective["mean_LCI"] == op.Best("PP-PP", 2.1)
+
+
+def test_the_verdicts_dict_access_of_0_1_still_works_with_a_warning() -> None:
+    p = op.Objectives(1250.0, 2.66, 3.0, 50)
+    front = op.Front("PP-PP", ("rod_A",), np.array([[90.0]]), np.array([[2e3, 2.1, 1.0]]), 1, (1, -1))
+    v = op.verdict({"PP-PP": front}, p)
+    with pytest.warns(DeprecationWarning, match=r"\['best_per_objective'\]"):
+        assert v["best_per_objective"]["area_mm2"] == {"topology": "PP-PP", "value": 2e3}
+    with pytest.warns(DeprecationWarning):
+        assert v["prototype"] == {"area_mm2": 1250.0, "mean_LCI": 2.66, "GEC_max": 3.0, "conditioned": 50}
+    with pytest.warns(DeprecationWarning):
+        assert "front_size" not in v  # 0.1's dict left out what there was not
+    with pytest.raises(KeyError):
+        v["front_size"]
+    with pytest.warns(DeprecationWarning):
+        assert p["area_mm2"] == 1250.0
+
+
+def test_the_optimisation_section_reads_the_verdict() -> None:
+    from planar2t.compare_cli import optimise_section
+
+    p = op.Objectives(1250.0, 2.66, 3.0, 50)
+    front = op.Front("PPa-PPa", ("rod_A", "rod_B", "half_bar"), np.array([[90.0, 95.0, 20.0]]),
+                     np.array([[2e3, 2.1, 1.0]]), 7, (1, -1))
+    text = optimise_section({"PPa-PPa": front}, op.verdict({"PPa-PPa": front}, p))
+    assert "area 1250 mm², mean LCI 2.660, worst GEC 3.000" in text
+    assert "- 1 of the 1 members of its own (PPa-PPa) front dominate it." in text
+    assert "rods 90.0 / 95.0 mm, bar half length 20.0 mm: area 2000 mm²" in text
+    assert "- Best GEC_max over all fronts: **PPa-PPa** (1.000)." in text
+    assert "| PPa-PPa | 1 | 7 | 2000 | 2.100 | 1.000 |" in text
 
 
 def test_bad_budgets_are_refused_by_name() -> None:

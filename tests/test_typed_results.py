@@ -12,22 +12,22 @@ import numpy as np
 import pytest
 
 import planar2t as p2t
+from planar2t import optimise as op
+from planar2t import synthesis
+from planar2t.experiment import COLUMNS
 from planar2t.results import Result
 
 
 def _synthesis() -> Any:
-    from planar2t.synthesis import synthesize
-    return synthesize()
+    return synthesis.synthesize()
 
 
 def _experiment() -> Any:
-    from planar2t.experiment import COLUMNS
     return p2t.ExperimentResult({n: np.arange(3.0) for n in COLUMNS}, {"port": "emulator"})
 
 
 def _front() -> Any:
-    from planar2t.optimise import Front
-    return Front("PPa-PPa", ("rod_A",), np.array([[90.0]]), np.array([[1e3, 2.1, 1.0]]), 1, (1, -1))
+    return op.Front("PPa-PPa", ("rod_A",), np.array([[90.0]]), np.array([[1e3, 2.1, 1.0]]), 1, (1, -1))
 
 
 RESULTS: dict[str, Callable[[], Any]] = {
@@ -38,12 +38,14 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "Mechanism": lambda: _synthesis().mechanism("PPa-PPa"),
     "Mobility": lambda: _synthesis().mechanism("PPa-PPa").mobility,
     "MotionPattern": lambda: _synthesis().pattern,
-    "Difference": lambda: __import__("planar2t.synthesis", fromlist=["x"]).compare_with_paper(
-        _synthesis())[0],
+    "Difference": lambda: synthesis.compare_with_paper(_synthesis())[0],
     "Trajectory": p2t.paper_circle,
     "ExperimentResult": _experiment,
     "DesignSamples": lambda: p2t.sweeps.grid_designs({"L2": [100, 110]}),
     "Front": _front,
+    "Objectives": lambda: op.Objectives(1250.0, 2.6, 3.0, 50),
+    "Best": lambda: op.Best("PPa-PPa", 1250.0),
+    "Verdict": lambda: op.verdict({"PPa-PPa": _front()}, op.Objectives(900.0, 2.6, 3.0, 36)),
 }
 
 

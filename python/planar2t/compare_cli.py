@@ -22,7 +22,7 @@ import math
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ._core import Design, Grid
 from ._failure import fail
@@ -35,6 +35,9 @@ from .names import GLOBAL_ERROR_INDICES
 from .names import label as quantity_label
 from .plotting_family import INDEX_PANELS, fig_family_indices, fig_family_workspaces, row_value
 from .workspace import design_grid
+
+if TYPE_CHECKING:  # the optimiser is imported only when asked for (run_optimise)
+    from .optimise import Verdict
 
 #: The table's columns: (header, panel key or attribute, format).
 COLUMNS: tuple[tuple[str, str, str], ...] = (
@@ -175,9 +178,9 @@ def _save(fig: Any, path: Path) -> None:
         fig.savefig(path, dpi=110)
 
 
-def optimise_section(fronts: dict[str, Any], verdict: dict[str, Any]) -> str:
+def optimise_section(fronts: dict[str, Any], verdict: Verdict) -> str:
     """The optimisation's Markdown: the prototype against its own front, the best per objective."""
-    p = verdict["prototype"]
+    p = verdict.prototype
     lines = [
         "",
         "## Dimensional optimisation (NSGA-II)",
@@ -186,23 +189,23 @@ def optimise_section(fronts: dict[str, Any], verdict: dict[str, Any]) -> str:
         "(min); variables: both rods in [60, 140] mm, the bars' half length in [10, 35] mm, slider "
         "guides' inclination in [30°, 80°]; the rail fixed at the footprint's.",
         "",
-        f"- The design's 2-PPa (its rods and bars): area {p['area_mm2']:.0f} mm², mean LCI "
-        f"{p['mean_LCI']:.3f}, worst GEC {p['GEC_max']:.3f}.",
+        f"- The design's 2-PPa (its rods and bars): area {p.area_mm2:.0f} mm², mean LCI "
+        f"{p.mean_LCI:.3f}, worst GEC {p.GEC_max:.3f}.",
     ]
-    if "front_size" in verdict:
+    if verdict.front_size is not None:
         lines.append(
-            f"- {verdict['dominated_by']} of the {verdict['front_size']} members of its own (PPa-PPa) front "
+            f"- {verdict.dominated_by} of the {verdict.front_size} members of its own (PPa-PPa) front "
             "dominate it."
         )
-        if "best_dominating" in verdict:
-            b = verdict["best_dominating"]
+        if verdict.best_dominating is not None:
+            b = verdict.best_dominating
             lines.append(
                 f"- The largest of them: rods {b['rod_A']:.1f} / {b['rod_B']:.1f} mm, bar half length "
                 f"{b['half_bar']:.1f} mm: area {b['area_mm2']:.0f} mm², mean LCI {b['mean_LCI']:.3f}, "
                 f"worst GEC {b['GEC_max']:.3f}."
             )
-    for k, v in verdict["best_per_objective"].items():
-        lines.append(f"- Best {k} over all fronts: **{v['topology']}** ({v['value']:.3f}).")
+    for k, v in verdict.best_per_objective.items():
+        lines.append(f"- Best {k} over all fronts: **{v.topology}** ({v.value:.3f}).")
     lines += ["", "| topology | front size | evaluations | best area | best mean LCI | best worst GEC |"]
     lines.append("|---|---|---|---|---|---|")
     for name, fr in fronts.items():
@@ -224,8 +227,8 @@ def run_optimise(
     executor: str,
     workers: int | None,
     footprint: Footprint,
-) -> tuple[str, dict[str, Any]]:
-    """The fronts of the topologies into ``out``: (Markdown section, summary)."""
+) -> tuple[str, Verdict]:
+    """The fronts of the topologies into ``out``: (Markdown section, verdict)."""
     from .exploration_cli import executor_from_config
     from .optimise import optimise, prototype_point, verdict
     from .plotting_family import fig_fronts
@@ -244,7 +247,7 @@ def run_optimise(
     proto = prototype_point(footprint=footprint)
     v = verdict(fronts, proto)
     _write(out / "fronts.json", dumps({"fronts": {n: f.rows() for n, f in fronts.items()}, "verdict": v}))
-    _save(fig_fronts(fronts, proto), out / "fronts.png")
+    _save(fig_fronts(fronts, proto.to_dict()), out / "fronts.png")
     return optimise_section(fronts, v), v
 
 
@@ -292,7 +295,7 @@ def run_compare(
         "ranking": [{"index": a, "mechanism": b, "value": v} for a, b, v in ranking(rows)],
         "dominated_by": dominance(rows),
         "design_paper_sources": proto,
-        "optimisation": verdict,
+        "optimisation": verdict.to_dict() if verdict is not None else None,
         "seconds": seconds,
     }
     _write(d / "compare.json", dumps(summary))

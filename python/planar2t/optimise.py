@@ -25,7 +25,7 @@ import concurrent.futures as cf
 import json
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +34,7 @@ import numpy.typing as npt
 
 from .family import DEG, Footprint, dimension, limb_joints
 from .mechanism import SINGULARITY_MARGIN, global_indices
+from .names import deprecated
 from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
@@ -118,29 +119,15 @@ def footprint_of(values: Mapping[str, float], base: Footprint | None = None) -> 
     )
 
 
-def evaluate(task: tuple[str, Mapping[str, float], tuple[int, int], float, Footprint]) -> dict[str, float]:
-    """The objectives of one candidate (a module-level function, so that executors pickle it).
+def _objectives_row(
+    task: tuple[str, Mapping[str, float], tuple[int, int], float, Footprint],
+) -> dict[str, float]:
+    """The objectives of one candidate, as a row of the cache file (``{"area_mm2": …, "mean_LCI":
+    …, "GEC_max": …, "conditioned": …}``; inf when infeasible). Module-level so that executors
+    pickle it; :func:`prototype_point` gives the same as :class:`Objectives`.
 
-    Parameters
-    ----------
-    task : tuple
-        ``(name, values, branches, step, base)``: the topology, its variables' values (mm,
-        rad), the working branches, the grid step (mm) and the base footprint.
-
-    Returns
-    -------
-    dict of str to float
-        The :data:`OBJECTIVES` (``area_mm2`` mm², ``mean_LCI``, ``GEC_max``; inf when
-        infeasible) and ``conditioned``, the singularity-free nodes.
-
-    Examples
-    --------
-    >>> from planar2t.family import Footprint
-    >>> from planar2t.optimise import evaluate
-    >>> task = ("PPa-PPa", {"rod_A": 100.0, "rod_B": 100.0, "half_bar": 22.5}, (1, -1), 5.0,
-    ...         Footprint())
-    >>> {k: round(v, 4) for k, v in evaluate(task).items()}
-    {'area_mm2': 1250.0, 'mean_LCI': 2.6636, 'GEC_max': 3.0043, 'conditioned': 50.0}
+    ``task`` is ``(name, values, branches, step, base)``: the topology, its variables' values
+    (mm, rad), the working branches, the grid step (mm) and the base footprint.
     """
     name, values, branches, step, base = task
     fp = footprint_of(values, base)
@@ -196,6 +183,63 @@ class _Cache:
                 record = json.dumps({"key": key, "objectives": objectives})
                 f.write(("\n" if self._cut else "") + record + "\n")
             self._cut = False
+
+
+def _old_item(result: Result, key: str) -> Any:
+    """0.1's dict access to a result that was a dict: its ``to_dict()`` value, with a warning."""
+    deprecated(f"[{key!r}]", f".{key}", stacklevel=4)  # the line that indexes the result
+    return result.to_dict()[key]
+
+
+@dataclass(frozen=True)
+class Objectives(Result):
+    """One candidate on the optimiser's objectives (:data:`OBJECTIVES`), e.g. the prototype's
+    (:func:`prototype_point`).
+
+    Parameters
+    ----------
+    area_mm2 : float
+        Singularity-free workspace area (mm²): the conditioned nodes × step².
+    mean_LCI : float
+        Mean LCI over those nodes (eq. 35); inf when the candidate is infeasible.
+    GEC_max : float
+        Its worst GEC, max(GEC Tx, GEC Ty) (eq. 35); inf when infeasible.
+    conditioned : int
+        The singularity-free nodes (margin ≥ 0.1); fewer than :data:`MIN_POSES` is infeasible.
+
+    Examples
+    --------
+    >>> o = Objectives(1250.0, 2.6636, 3.0043, 50)
+    >>> o.area_mm2, o.to_dict()["conditioned"]
+    (1250.0, 50)
+    """
+
+    area_mm2: float
+    mean_LCI: float
+    GEC_max: float
+    conditioned: int
+
+    def __getitem__(self, key: str) -> Any:
+        """Deprecated: 0.1 returned a dict; read the attribute."""
+        return _old_item(self, key)
+
+
+@dataclass(frozen=True)
+class Best(Result):
+    """The topology whose front reaches the best value of one objective (:class:`Verdict`).
+
+    Examples
+    --------
+    >>> Best("PPa-PPa", 1250.0).to_dict()
+    {'topology': 'PPa-PPa', 'value': 1250.0}
+    """
+
+    topology: str
+    value: float
+
+    def __getitem__(self, key: str) -> Any:
+        """Deprecated: 0.1 returned a dict; read the attribute."""
+        return _old_item(self, key)
 
 
 @dataclass(frozen=True)
@@ -396,7 +440,7 @@ def optimise(
         keys = [_key(name, c, base, step) for c in cands]
         todo = [(k, c) for k, c in zip(keys, cands) if k not in cache.rows]
         tasks = [(name, c, branches, step, base) for _, c in todo]
-        results = list(executor.map(evaluate, tasks)) if executor is not None else list(map(evaluate, tasks))
+        results = list((executor.map if executor is not None else map)(_objectives_row, tasks))
         for (k, _), r in zip(todo, results):
             cache.add(k, r)
         count += len(cands)
@@ -417,7 +461,7 @@ def optimise(
     return Front(name, tuple(names), X, F * senses, count, branches)
 
 
-def prototype_point(step: float = STEP, footprint: Footprint | None = None) -> dict[str, float]:
+def prototype_point(step: float = STEP, footprint: Footprint | None = None) -> Objectives:
     """The prototype (the PPa-PPa of the footprint's default dimensioning; for the default
     footprint, rods 100 and bars 2 × 22.5 mm: Sec. IV-B's) on the optimiser's objectives.
 
@@ -430,21 +474,67 @@ def prototype_point(step: float = STEP, footprint: Footprint | None = None) -> d
 
     Returns
     -------
-    dict of str to float
-        As :func:`evaluate`.
+    Objectives
+        Its area (mm²), mean LCI, worst GEC and singularity-free nodes.
 
     Examples
     --------
     >>> from planar2t.optimise import prototype_point
-    >>> prototype_point()["area_mm2"]
-    1250.0
+    >>> p = prototype_point()
+    >>> p.area_mm2, round(p.mean_LCI, 4), round(p.GEC_max, 4), p.conditioned
+    (1250.0, 2.6636, 3.0043, 50)
     """
     fp = footprint or Footprint()
     values = {"rod_A": fp.rod, "rod_B": fp.rod_B or fp.rod, "half_bar": fp.half_bar}
-    return evaluate(("PPa-PPa", values, _branches("PPa-PPa", fp), step, fp))
+    row = _objectives_row(("PPa-PPa", values, _branches("PPa-PPa", fp), step, fp))
+    return Objectives(row["area_mm2"], row["mean_LCI"], row["GEC_max"], int(row["conditioned"]))
 
 
-def verdict(fronts: Mapping[str, Front], prototype: Mapping[str, float]) -> dict[str, Any]:
+@dataclass(frozen=True)
+class Verdict(Result):
+    """Where the prototype sits relative to its own (PPa-PPa) front, and which topology's front
+    reaches the best value of each objective (:func:`verdict`).
+
+    Parameters
+    ----------
+    prototype : Objectives
+        The prototype's objectives.
+    dominated_by : int or None
+        How many members of the PPa-PPa front dominate the prototype; None without that front.
+    front_size : int or None
+        The PPa-PPa front's size; None without that front.
+    best_dominating : dict of str to float or None
+        The largest-area member that dominates the prototype, one row of :meth:`Front.rows`
+        (variables in mm, rad, then the objectives); None when none does.
+    best_per_objective : dict of str to Best
+        For each objective of :data:`OBJECTIVES` the topology with the best value on its front.
+
+    Examples
+    --------
+    >>> v = Verdict(Objectives(1250.0, 2.66, 3.0, 50), best_per_objective={"area_mm2": Best("PP-PP", 2e3)})
+    >>> v.dominated_by, v.to_dict()["best_per_objective"]
+    (None, {'area_mm2': {'topology': 'PP-PP', 'value': 2000.0}})
+    """
+
+    prototype: Objectives
+    dominated_by: int | None = None
+    front_size: int | None = None
+    best_dominating: dict[str, float] | None = None
+    best_per_objective: dict[str, Best] = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> Any:
+        """Deprecated: 0.1 returned a dict; read the attribute."""
+        if getattr(self, key, None) is None:
+            raise KeyError(key)  # 0.1's dict left the key out
+        return _old_item(self, key)
+
+    def __contains__(self, key: str) -> bool:
+        """Deprecated: 0.1 returned a dict; test the attribute against None."""
+        deprecated(f"{key!r} in verdict", f"verdict.{key} is not None")
+        return getattr(self, key, None) is not None
+
+
+def verdict(fronts: Mapping[str, Front], prototype: Objectives) -> Verdict:
     """Where the prototype sits relative to its own (PPa-PPa) front, and which topology's front
     reaches the best value of each objective.
 
@@ -452,38 +542,34 @@ def verdict(fronts: Mapping[str, Front], prototype: Mapping[str, float]) -> dict
     ----------
     fronts : mapping of str to Front
         Fronts by topology name.
-    prototype : mapping of str to float
+    prototype : Objectives
         The prototype's objectives (:func:`prototype_point`).
 
     Returns
     -------
-    dict of str to Any
-        ``prototype``; with a PPa-PPa front, ``dominated_by`` (its members that dominate the
-        prototype), ``front_size`` and ``best_dominating``; ``best_per_objective``
-        (topology and value).
+    Verdict
+        The prototype against its own front and the best topology per objective.
 
     Examples
     --------
     >>> from planar2t.optimise import optimise, prototype_point, verdict
     >>> v = verdict({"PPa-PPa": optimise("PPa-PPa", population=4, generations=1)},
     ...             prototype_point())
-    >>> sorted(v), v["best_per_objective"]["area_mm2"]["topology"]
-    (['best_per_objective', 'dominated_by', 'front_size', 'prototype'], 'PPa-PPa')
+    >>> v.front_size is not None, v.best_per_objective["area_mm2"].topology
+    (True, 'PPa-PPa')
     """
-    p = [prototype[k] for k in OBJECTIVES]
-    out: dict[str, Any] = {"prototype": dict(prototype)}
+    p = [getattr(prototype, k) for k in OBJECTIVES]
+    dominated_by = front_size = best_dominating = None
     own = fronts.get("PPa-PPa")
     if own is not None and len(own.F):
         better = [r for r, f in zip(own.rows(), own.F.tolist()) if dominates(f, p)]
-        out["dominated_by"] = len(better)
-        out["front_size"] = len(own.F)
+        dominated_by, front_size = len(better), len(own.F)
         if better:
-            out["best_dominating"] = max(better, key=lambda r: r["area_mm2"])
+            best_dominating = max(better, key=lambda r: r["area_mm2"])
     best = {}
     for i, (k, s) in enumerate(OBJECTIVES.items()):
         cands = [(f[i], n) for n, fr in fronts.items() for f in fr.F.tolist()]
         if cands:
             v, n = max(cands) if s == "max" else min(cands)
-            best[k] = {"topology": n, "value": v}
-    out["best_per_objective"] = best
-    return out
+            best[k] = Best(n, v)
+    return Verdict(prototype, dominated_by, front_size, best_dominating, best)
