@@ -110,14 +110,34 @@ def test_an_unreachable_pose_is_stated_not_refused():
 
 def test_pose_figure_shows_the_values_computed_for_the_pose():
     v = pose_values(OTHER, 100.0, 80.0)
-    assert v["LCI"] == pytest.approx(p2t.lci(OTHER, 100.0, 80.0))
-    assert v["LECI"] == pytest.approx(p2t.error_indices(OTHER, 100.0, 80.0).LECI)
-    assert v["margin"] == pytest.approx(p2t.singularity(OTHER, 100.0, 80.0).margin)
+    assert v.LCI == pytest.approx(p2t.lci(OTHER, 100.0, 80.0))
+    assert v.LECI == pytest.approx(p2t.error_indices(OTHER, 100.0, 80.0).LECI)
+    s = p2t.singularity(OTHER, 100.0, 80.0)
+    assert v.margin == pytest.approx(s.margin) and v.kind == s.kind
+    q = p2t.ik(OTHER, 100.0, 80.0)
+    assert (v.theta1, v.theta2) == pytest.approx((q.theta1, q.theta2))  # rad, as everywhere
     fig = pose_figure(OTHER, 100.0, 80.0)
     text = " ".join(t.get_text() for ax in fig.axes for t in ax.texts)
-    assert f"LCI = {v['LCI']:.4f}" in text and f"LECI = {v['LECI']:.4f}" in text
+    assert f"LCI = {v.LCI:.4f}" in text and f"LECI = {v.LECI:.4f}" in text
+    # Degrees only in the label meant for reading.
+    assert f"θ1 = {math.degrees(q.theta1):.2f}°, θ2 = {math.degrees(q.theta2):.2f}°" in text
     assert outside_canvas(fig) == []
     assert outside_canvas(pose_figure(PAPER, 110.0, 99.0)) == []
+
+
+def test_pose_values_of_an_unreachable_pose_have_no_indices():
+    v = pose_values(PAPER, 110.0, 101.0)
+    assert "reach_A" in v.violated and v.LCI is None and v.kind is None and math.isnan(v.theta1)
+
+
+def test_pose_values_answer_0_1_keys_with_a_warning():
+    v = pose_values(PAPER, 110.0, 90.0)
+    with pytest.warns(DeprecationWarning, match="theta1_deg"):
+        assert v["theta1_deg"] == pytest.approx(math.degrees(v.theta1))
+    with pytest.warns(DeprecationWarning, match="kind"):
+        assert v["singularity"] == v.kind == "none"
+    with pytest.warns(DeprecationWarning):
+        assert v["violated"] == []
 
 
 def test_draw_joints_draws_the_forward_kinematics():
@@ -138,6 +158,12 @@ def test_cli_draws_a_pose_and_lists_what_it_violates(tmp_path, capsys):
     v = json.loads(capsys.readouterr().out)
     assert v["violated"] == ["base_collision"] and v["file"] == str(out)
     assert v["LCI"] == pytest.approx(p2t.lci(PAPER, 110.0, 99.0))
+    # The keys of planar2t.names: the angles in rad, the class as Singularity.kind names it.
+    q = p2t.ik(PAPER, 110.0, 99.0, check_limits=False)
+    assert list(v) == ["x_P", "y_P", "x_A5", "x_B5", "theta1", "theta2", "LCI", "LECI", "kind",
+                       "margin", "violated", "file"]
+    assert (v["theta1"], v["theta2"]) == pytest.approx((q.theta1, q.theta2))
+    assert v["kind"] == p2t.singularity(PAPER, 110.0, 99.0).kind
     assert b"<svg" in out.read_bytes()[:2000]
     q = p2t.ik(PAPER, 110.0, 90.0)
     assert main(["draw", str(q.x_A5), str(q.x_B5), "--joints", "--alone",

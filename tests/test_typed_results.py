@@ -15,6 +15,7 @@ import planar2t as p2t
 from planar2t import optimise as op
 from planar2t import synthesis
 from planar2t.experiment import COLUMNS
+from planar2t.pose_drawing import pose_values
 from planar2t.results import Result
 
 
@@ -45,6 +46,8 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "Front": _front,
     "Objectives": lambda: op.Objectives(1250.0, 2.6, 3.0, 50),
     "Best": lambda: op.Best("PPa-PPa", 1250.0),
+    "PoseValues": lambda: pose_values(p2t.Design.paper(), 110.0, 90.0),
+    "PoseValues unreachable": lambda: pose_values(p2t.Design.paper(), 110.0, 101.0),
     "Verdict": lambda: op.verdict({"PPa-PPa": _front()}, op.Objectives(900.0, 2.6, 3.0, 36)),
 }
 

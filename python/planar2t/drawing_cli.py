@@ -36,8 +36,8 @@ def cmd_draw(args: argparse.Namespace) -> int:
     fig = pose_figure(d, x, y, beside=not args.alone)
     with writing(args.out):
         fig.savefig(args.out, dpi=args.dpi)
-    v = pose_values(d, x, y)
-    v["file"] = str(args.out)
+    # The keys of planar2t.names (theta1, theta2 in rad; kind), then the file written.
+    v = {**pose_values(d, x, y).to_dict(), "file": str(args.out)}
 
     def num(key: str) -> str:
         return f"{v[key]:.6f}" if v[key] is not None and math.isfinite(v[key]) else "–"

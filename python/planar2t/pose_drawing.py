@@ -33,6 +33,8 @@ from ._mpl import new_figure
 from .errors import UnreachableError
 from .indices import error_indices, lci
 from .kinematics import fk, ik, ik_batch, reason_names, rod_clearance, singularity
+from .names import deprecated
+from .results import Result
 
 #: Colours of the parts: limb A, limb B, platform, a violated constraint.
 LIMB_COLOURS = ("#1f77b4", "#ff7f0e")
@@ -504,8 +506,65 @@ def _mark_closest_rods(ax: Axes, pose: Pose, diameter: float) -> None:
            bbox={"facecolor": "white", "edgecolor": VIOLATION, "lw": 0.6, "pad": 1.5})
 
 
-def pose_values(design: Design, x_P: float, y_P: float) -> dict[str, Any]:
-    """The pose's numbers shown beside the drawing: joints (mm), angles (deg), LCI (eq. 23),
+#: 0.1's keys of :func:`pose_values`, each with the attribute that replaces it and the conversion.
+_OLD_POSE_KEYS = {"theta1_deg": ("theta1", math.degrees), "theta2_deg": ("theta2", math.degrees),
+                  "singularity": ("kind", None)}
+
+
+@dataclass(frozen=True)
+class PoseValues(Result):
+    """The numbers shown beside a pose's drawing (:func:`pose_values`), by the keys of
+    :mod:`planar2t.names`. The indices are None where a limb cannot reach.
+
+    Parameters
+    ----------
+    x_P, y_P : float
+        The platform point (mm).
+    x_A5, x_B5 : float
+        The sliders (mm); NaN where a limb cannot reach.
+    theta1, theta2 : float
+        The rod angles (rad; eq. 13); NaN where a limb cannot reach. The drawing labels them in
+        degrees.
+    LCI, LECI : float or None
+        The local conditioning index (eq. 23) and error-coupling index (eq. 31).
+    kind : str or None
+        The singularity class, as :attr:`planar2t.Singularity.kind` names it.
+    margin : float or None
+        The singularity margin (Sec. IV-A), 0 at a singularity, up to 1.
+    violated : tuple of str
+        The constraints of Sec. IV-B the pose fails (:func:`planar2t.reason_names`).
+
+    Examples
+    --------
+    >>> import planar2t as p2t
+    >>> v = pose_values(p2t.Design.paper(), 110.0, 90.0)
+    >>> round(v.theta1, 6), v.kind, v.to_dict()["violated"]
+    (1.11977, 'none', [])
+    """
+
+    x_P: float
+    y_P: float
+    x_A5: float
+    x_B5: float
+    theta1: float
+    theta2: float
+    LCI: float | None
+    LECI: float | None
+    kind: str | None
+    margin: float | None
+    violated: tuple[str, ...]
+
+    def __getitem__(self, key: str) -> Any:
+        """Deprecated: 0.1 returned a dict (with ``theta1_deg``, ``theta2_deg`` in degrees and
+        ``singularity`` for ``kind``); read the attribute."""
+        new, convert = _OLD_POSE_KEYS.get(key, (key, None))
+        deprecated(f"pose_values()[{key!r}]", f"pose_values().{new}")
+        value = self.to_dict()[new]
+        return convert(value) if convert is not None else value
+
+
+def pose_values(design: Design, x_P: float, y_P: float) -> PoseValues:
+    """The pose's numbers shown beside the drawing: joints (mm), angles (rad), LCI (eq. 23),
     LECI (eq. 31), singularity class and margin, the constraints violated. Indices are None
     where a limb cannot reach.
 
@@ -518,29 +577,33 @@ def pose_values(design: Design, x_P: float, y_P: float) -> dict[str, Any]:
 
     Returns
     -------
-    dict of str to Any
-        ``x_P``, ``y_P``, ``x_A5``, ``x_B5`` (mm), ``theta1_deg``, ``theta2_deg``, ``LCI``,
-        ``LECI``, ``singularity``, ``margin`` and ``violated`` (a list of names).
+    PoseValues
+        ``x_P``, ``y_P``, ``x_A5``, ``x_B5`` (mm), ``theta1``, ``theta2`` (rad), ``LCI``,
+        ``LECI``, ``kind``, ``margin`` and ``violated``.
+
+    Raises
+    ------
+    ValueError
+        ``x_P`` or ``y_P`` not a finite number.
 
     Examples
     --------
     >>> import planar2t as p2t
     >>> from planar2t.pose_drawing import pose_values
     >>> v = pose_values(p2t.Design.paper(), 110.0, 90.0)
-    >>> round(v["theta1_deg"], 4), round(v["LCI"], 4), v["singularity"], v["violated"]
-    (64.1581, 2.5491, 'none', [])
+    >>> round(v.theta1, 4), round(v.LCI, 4), v.kind, v.violated
+    (1.1198, 2.5491, 'none', ())
     """
     pose = Pose.at(design, x_P, y_P)
-    out: dict[str, Any] = {"x_P": x_P, "y_P": y_P, "x_A5": pose.x_A5, "x_B5": pose.x_B5,
-                           "theta1_deg": math.degrees(pose.theta1),
-                           "theta2_deg": math.degrees(pose.theta2),
-                           "LCI": None, "LECI": None, "singularity": None, "margin": None,
-                           "violated": list(pose.violated)}
-    if pose.rods is not None:
+    if pose.rods is None:  # a limb cannot reach: no Jacobian, no index
+        LCI = LECI = margin = None
+        kind = None
+    else:
         s = singularity(design, x_P, y_P)
-        out.update(LCI=lci(design, x_P, y_P), LECI=error_indices(design, x_P, y_P).LECI,
-                   singularity=s.kind, margin=s.margin)
-    return out
+        LCI, LECI = lci(design, x_P, y_P), error_indices(design, x_P, y_P).LECI
+        kind, margin = s.kind, s.margin
+    return PoseValues(x_P, y_P, pose.x_A5, pose.x_B5, pose.theta1, pose.theta2, LCI, LECI, kind,
+                      margin, pose.violated)
 
 
 def draw_indices(design: Design, x_P: float, y_P: float, ax: Axes, *,
@@ -581,8 +644,8 @@ def draw_indices(design: Design, x_P: float, y_P: float, ax: Axes, *,
     ax.contour(w.x, w.y, w.mask.astype(float), levels=[0.5], colors=[PLATFORM_COLOUR],
                linewidths=1.0)
     v = pose_values(design, x_P, y_P)
-    ax.plot([x_P], [y_P], "o" if not v["violated"] else "x",
-            color="black" if not v["violated"] else VIOLATION, ms=7, mew=2)
+    ax.plot([x_P], [y_P], "o" if not v.violated else "x",
+            color="black" if not v.violated else VIOLATION, ms=7, mew=2)
     ax.set_aspect("equal")
     pts = w.points()
     xs = np.append(pts[:, 0], x_P) if pts.size else np.array([0.0, design.L1, x_P])
@@ -596,18 +659,19 @@ def draw_indices(design: Design, x_P: float, y_P: float, ax: Axes, *,
     ax.set_ylabel("y_P (mm, model frame)")
     ax.set_title(f"workspace ({step:g} mm grid) and the pose", fontsize=9)
 
-    def num(key: str, digits: int) -> str:
-        return "–" if v[key] is None or not math.isfinite(v[key]) else f"{v[key]:.{digits}f}"
+    def num(value: float | None, digits: int) -> str:
+        return "–" if value is None or not math.isfinite(value) else f"{value:.{digits}f}"
 
-    lines = [f"x_A5 = {num('x_A5', 3)} mm, x_B5 = {num('x_B5', 3)} mm",
-             f"θ1 = {num('theta1_deg', 2)}°, θ2 = {num('theta2_deg', 2)}°",
-             f"LCI = {num('LCI', 4)}, LECI = {num('LECI', 4)}",
-             f"singularity margin = {num('margin', 4)} ({v['singularity'] or '–'})",
-             "in the workspace" if not v["violated"] else "fails " + ", ".join(v["violated"])]
+    # Degrees only here, in the text meant for reading; the values are in rad.
+    lines = [f"x_A5 = {num(v.x_A5, 3)} mm, x_B5 = {num(v.x_B5, 3)} mm",
+             f"θ1 = {num(math.degrees(v.theta1), 2)}°, θ2 = {num(math.degrees(v.theta2), 2)}°",
+             f"LCI = {num(v.LCI, 4)}, LECI = {num(v.LECI, 4)}",
+             f"singularity margin = {num(v.margin, 4)} ({v.kind or '–'})",
+             "in the workspace" if not v.violated else "fails " + ", ".join(v.violated)]
     # Below the axis label whatever the panel's height: offset in points from the axes' foot.
     ax.annotate("\n".join(lines), (0.0, 0.0), xycoords="axes fraction", xytext=(0, -34),
                 textcoords="offset points", va="top", fontsize=8, family="monospace",
-                color="black" if not v["violated"] else VIOLATION)
+                color="black" if not v.violated else VIOLATION)
 
 
 def pose_figure(design: Design, x_P: float, y_P: float, *, beside: bool = True,
