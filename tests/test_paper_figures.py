@@ -4,6 +4,7 @@ construction satisfies eq. 22's definitions, and every label stays on the canvas
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -55,7 +56,11 @@ def test_each_drawn_singular_configuration_satisfies_its_condition(key):
 def test_fig10_construction_follows_eq22():
     d = pf.FIG10_DESIGN
     x, y = d.L1 / 2, 80.0
-    pts = pf.eq22_construction(d, x, y)
+    c = pf.eq22_construction(d, x, y)
+    pts = c.to_dict()
+    assert list(pts) == [f.name for f in dataclasses.fields(c)]
+    with pytest.warns(DeprecationWarning, match="eq22_construction"):  # 0.1's dict access
+        np.testing.assert_array_equal(c["A4"], c.A4)
     ua, ub = pts["A4"] - pts["A3"], pts["B2"] - pts["B1"]
     # A3D1 ⟂ A3A4 with D1 on line B1B2; B1D3 ⟂ B1B2 with D3 on line A3A4.
     assert float((pts["D1"] - pts["A3"]) @ ua) == pytest.approx(0.0, abs=1e-9)

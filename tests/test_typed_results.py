@@ -13,6 +13,7 @@ import pytest
 
 import planar2t as p2t
 from planar2t import optimise as op
+from planar2t import paper_figures as pf
 from planar2t import synthesis
 from planar2t.experiment import COLUMNS
 from planar2t.pose_drawing import pose_values
@@ -48,6 +49,7 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "Best": lambda: op.Best("PPa-PPa", 1250.0),
     "PoseValues": lambda: pose_values(p2t.Design.paper(), 110.0, 90.0),
     "PoseValues unreachable": lambda: pose_values(p2t.Design.paper(), 110.0, 101.0),
+    "Eq22Construction": lambda: pf.eq22_construction(pf.FIG10_DESIGN, 150.0, 80.0),
     "Verdict": lambda: op.verdict({"PPa-PPa": _front()}, op.Objectives(900.0, 2.6, 3.0, 36)),
 }
 

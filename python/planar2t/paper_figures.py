@@ -25,6 +25,7 @@ from matplotlib.patches import FancyBboxPatch
 from ._core import Design
 from ._mpl import new_figure
 from .kinematics import classify_singularity, rod_clearance
+from .names import deprecated
 from .pose_drawing import (
     LIMB_COLOURS,
     VIOLATION,
@@ -35,6 +36,7 @@ from .pose_drawing import (
     draw_pose,
     segment_closest,
 )
+from .results import Result
 
 FloatArray = np.ndarray
 
@@ -331,7 +333,53 @@ def _meet(p: FloatArray, u: FloatArray, a: FloatArray, b: FloatArray) -> FloatAr
     return np.asarray(p + t * u)
 
 
-def eq22_construction(design: Design, x_P: float, y_P: float) -> dict[str, FloatArray]:
+@dataclass(frozen=True)
+class Eq22Construction(Result):
+    """The points of Fig. 10 for rods A3A4 and B1B2 (:func:`eq22_construction`), each an
+    ndarray of shape (2,) in mm, model frame.
+
+    Parameters
+    ----------
+    A3, A4 : ndarray, shape (2,)
+        Limb A's inner rod, from A3 to A4.
+    B1, B2 : ndarray, shape (2,)
+        Limb B's inner rod, from B1 to B2.
+    C1, C2 : ndarray, shape (2,)
+        On the rods' extensions past A4 and B2.
+    D1 : ndarray, shape (2,)
+        On line B1B2, with A3D1 ⟂ A3A4.
+    D2 : ndarray, shape (2,)
+        The foot from A4 on line B2C2.
+    D3 : ndarray, shape (2,)
+        On line A3A4, with B1D3 ⟂ B1B2.
+    D4 : ndarray, shape (2,)
+        The foot from B2 on line A4C1.
+
+    Examples
+    --------
+    >>> pts = eq22_construction(FIG10_DESIGN, 150.0, 80.0)
+    >>> list(pts.to_dict())
+    ['A3', 'A4', 'B1', 'B2', 'C1', 'C2', 'D1', 'D2', 'D3', 'D4']
+    """
+
+    A3: FloatArray
+    A4: FloatArray
+    B1: FloatArray
+    B2: FloatArray
+    C1: FloatArray
+    C2: FloatArray
+    D1: FloatArray
+    D2: FloatArray
+    D3: FloatArray
+    D4: FloatArray
+
+    def __getitem__(self, name: str) -> FloatArray:
+        """Deprecated: 0.1 returned a dict; read the attribute."""
+        deprecated(f"eq22_construction()[{name!r}]", f"eq22_construction().{name}")
+        return np.asarray(getattr(self, name))
+
+
+def eq22_construction(design: Design, x_P: float, y_P: float) -> Eq22Construction:
     """The points of Fig. 10 for rods A3A4 and B1B2: C1, C2 on their extensions past A4 and B2,
     D1 (on line B1B2, A3D1 ⟂ A3A4), D3 (on line A3A4, B1D3 ⟂ B1B2), D2 (foot from A4 on line
     B2C2) and D4 (foot from B2 on line A4C1).
@@ -345,15 +393,15 @@ def eq22_construction(design: Design, x_P: float, y_P: float) -> dict[str, Float
 
     Returns
     -------
-    dict of str to ndarray, shape (2,)
-        The points A3, A4, B1, B2, C1, C2, D1, D2, D3, D4 (mm, model frame).
+    Eq22Construction
+        The points A3, A4, B1, B2, C1, C2, D1, D2, D3, D4, each shape (2,) (mm, model frame).
 
     Examples
     --------
     >>> import numpy as np
     >>> from planar2t.paper_figures import FIG10_DESIGN, eq22_construction
     >>> pts = eq22_construction(FIG10_DESIGN, 150.0, 80.0)
-    >>> float(np.hypot(*(pts["A4"] - pts["B2"])))  # |A4B2| = 2·L6
+    >>> float(np.hypot(*(pts.A4 - pts.B2)))  # |A4B2| = 2·L6
     5.0
     """
     rods = rod_clearance(design, x_P, y_P).rods
@@ -361,9 +409,9 @@ def eq22_construction(design: Design, x_P: float, y_P: float) -> dict[str, Float
     b1, b2 = rods[1][0]
     ua, ub = a4 - a3, b2 - b1
     na, nb = np.array([-ua[1], ua[0]]), np.array([-ub[1], ub[0]])
-    return {"A3": a3, "A4": a4, "B1": b1, "B2": b2, "C1": a4 + 0.25 * ua, "C2": b2 + 0.25 * ub,
-            "D1": _meet(a3, na, b1, b2), "D3": _meet(b1, nb, a3, a4), "D2": _foot(a4, b1, b2),
-            "D4": _foot(b2, a3, a4)}
+    return Eq22Construction(A3=a3, A4=a4, B1=b1, B2=b2, C1=a4 + 0.25 * ua, C2=b2 + 0.25 * ub,
+                            D1=_meet(a3, na, b1, b2), D2=_foot(a4, b1, b2),
+                            D3=_meet(b1, nb, a3, a4), D4=_foot(b2, a3, a4))
 
 
 def fig10_interference(design: Design | None = None, x_P: float | None = None,
@@ -394,7 +442,7 @@ def fig10_interference(design: Design | None = None, x_P: float | None = None,
     """
     d = design if design is not None else FIG10_DESIGN
     x, y = (x_P if x_P is not None else d.L1 / 2), y_P
-    pts = eq22_construction(d, x, y)
+    pts = eq22_construction(d, x, y).to_dict()  # the points by name, to draw and label
     rc = rod_clearance(d, x, y)
     dist, p, q, _ = closest_rods(rc.rods)
     fig = new_figure((12.0, 5.6))
