@@ -16,7 +16,7 @@ from planar2t import optimise as op
 from planar2t import paper_figures as pf
 from planar2t import synthesis
 from planar2t.experiment import COLUMNS
-from planar2t.pose_drawing import pose_values
+from planar2t.pose_drawing import Pose, pose_values
 from planar2t.results import Result
 
 
@@ -47,6 +47,9 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "Front": _front,
     "Objectives": lambda: op.Objectives(1250.0, 2.6, 3.0, 50),
     "Best": lambda: op.Best("PPa-PPa", 1250.0),
+    "JointPath": lambda: p2t.control.joint_path(p2t.Design.paper(), p2t.paper_circle()),
+    "Pose": lambda: Pose.at(p2t.Design.paper(), 110.0, 90.0),
+    "Pose unreachable": lambda: Pose.at(p2t.Design.paper(), 110.0, 101.0),
     "PoseValues": lambda: pose_values(p2t.Design.paper(), 110.0, 90.0),
     "PoseValues unreachable": lambda: pose_values(p2t.Design.paper(), 110.0, 101.0),
     "Eq22Construction": lambda: pf.eq22_construction(pf.FIG10_DESIGN, 150.0, 80.0),

@@ -156,7 +156,7 @@ def paper_circle() -> Trajectory:
 
 
 @dataclass(frozen=True)
-class JointPath:
+class JointPath(Result):
     """The joint-space image of a trajectory: ``q`` (N, 2) x_A5, x_B5 mm and its rate ``q_dot``
     (N, 2) mm/s (central differences, one-sided at the ends)."""
 

@@ -267,7 +267,21 @@ class Front(Result):
     branches: tuple[int, int]
 
     def rows(self) -> list[dict[str, float]]:
-        """One dict of variables and objectives per front member."""
+        """The front as a table: one row of ``fronts.json`` per member, its variables (mm, rad)
+        then its objectives, by name (a table row, like a sweep's; the front itself is the
+        result).
+
+        Returns
+        -------
+        list of dict of str to float
+            ``{variable: value, …, "area_mm2": …, "mean_LCI": …, "GEC_max": …}`` per member.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> Front("PP-PP", ("rod_A",), np.array([[90.0]]), np.array([[2e3, 2.1, 1.0]]), 1, (1, -1)).rows()
+        [{'rod_A': 90.0, 'area_mm2': 2000.0, 'mean_LCI': 2.1, 'GEC_max': 1.0}]
+        """
         return [
             {**dict(zip(self.variables, x)), **dict(zip(OBJECTIVES, f))}
             for x, f in zip(self.X.tolist(), self.F.tolist())

@@ -49,7 +49,7 @@ FloatArray = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class Pose:
+class Pose(Result):
     """Everything drawn for a pose: the platform point, the sliders (mm), the angles (rad),
     ``rods`` (2 limbs, 3 rods, 2 ends, xy) as :func:`planar2t.rod_clearance` returns them,
     ``reason`` (the failed constraints' bits, 0 in the workspace) and ``violated`` (their names).
