@@ -87,3 +87,20 @@ def check_result(r: Any) -> dict[str, Any]:
 @pytest.mark.parametrize("name", list(RESULTS))
 def test_each_result_is_frozen_and_gives_plain_fields_by_name(name: str) -> None:
     check_result(RESULTS[name]())
+
+
+def test_no_public_function_of_these_modules_returns_a_bare_dict() -> None:
+    # mechanism_record is one row of synthesis.csv, a table row by its documented format.
+    import inspect
+
+    from planar2t import control, pose_drawing
+    from planar2t.sweeps import sampling
+    allowed = {"planar2t.synthesis.mechanism_record"}
+    offenders = []
+    for mod in (synthesis, control, op, pose_drawing, pf, sampling):
+        for n, f in vars(mod).items():
+            if (inspect.isfunction(f) and f.__module__.startswith("planar2t") and not n.startswith("_")
+                    and f"{mod.__name__}.{n}" not in allowed):
+                if str(inspect.signature(f).return_annotation).startswith("dict"):
+                    offenders.append(f"{mod.__name__}.{n}")
+    assert not offenders, offenders
