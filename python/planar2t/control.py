@@ -34,12 +34,13 @@ import numpy.typing as npt
 
 from ._core import Design
 from .kinematics import ik_batch, reason_names
+from .results import Result
 
 FloatArray = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class Trajectory:
+class Trajectory(Result):
     """A platform path on a schedule: N points at equally spaced times.
 
     Parameters
@@ -155,7 +156,7 @@ def paper_circle() -> Trajectory:
 
 
 @dataclass(frozen=True)
-class JointPath:
+class JointPath(Result):
     """The joint-space image of a trajectory: ``q`` (N, 2) x_A5, x_B5 mm and its rate ``q_dot``
     (N, 2) mm/s (central differences, one-sided at the ends)."""
 
