@@ -187,7 +187,7 @@ class _Cache:
 
 def _old_item(result: Result, key: str) -> Any:
     """0.1's dict access to a result that was a dict: its ``to_dict()`` value, with a warning."""
-    deprecated(f"[{key!r}]", f".{key}", stacklevel=4)  # the line that indexes the result
+    deprecated(f"[{key!r}]", f".{key}")  # names the line that indexes the result
     return result.to_dict()[key]
 
 
