@@ -300,10 +300,12 @@ def executor_from_config(spec: Mapping[str, Any]) -> Iterator[cf.Executor | None
                 try:
                     with _interrupts_ignored():
                         # silence_logs: a task's failure comes back through its future; the
-                        # workers' warnings (a task cancelled on Ctrl-C) are not the user's.
+                        # workers' logs are not the user's. CRITICAL, not ERROR: on Ctrl-C a
+                        # worker can log "Failed to communicate with scheduler during
+                        # heartbeat" (logger.exception, ERROR) while the cluster shuts down.
                         cluster = stack.enter_context(LocalCluster(
                             n_workers=workers or 2, threads_per_worker=1, processes=True,
-                            dashboard_address=None, silence_logs=logging.ERROR))
+                            dashboard_address=None, silence_logs=logging.CRITICAL))
                 except OSError as e:
                     raise ValueError(f"executor: cannot start a local Dask cluster: {e}") from None
                 client = stack.enter_context(Client(cluster))
