@@ -36,9 +36,8 @@ from .control import (
     paper_circle,
 )
 from .kinematics import fk
-from .names import deprecated
 from .published import table3
-from .results import Result
+from .results import OldDict, Result
 from .robot import Robot, SafetyError
 
 FloatArray = npt.NDArray[np.float64]
@@ -68,7 +67,7 @@ PAPER_TABLE3: dict[str, dict[str, float]] = table3()
 
 
 @dataclass(frozen=True)
-class RMSE(Result):
+class RMSE(OldDict):
     """Table 3 of one run: root-mean-square errors over its steps (mm).
 
     Attributes
@@ -95,10 +94,7 @@ class RMSE(Result):
     rmse_motor2: float
     steps: int
 
-    def __getitem__(self, key: str) -> float:
-        """Deprecated: 0.1 returned a dict; read the attribute."""
-        deprecated(f"rmse()[{key!r}]", f"rmse().{key}")
-        return float(getattr(self, key))
+    _OLD_CALL = "rmse()"
 
 
 @dataclass(frozen=True)

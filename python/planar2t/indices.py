@@ -16,8 +16,7 @@ from . import _core
 from ._arrays import NORMS, as_pairs, real, text
 from ._core import Design
 from .kinematics import _Batch
-from .names import deprecated
-from .results import Result
+from .results import OldDict, Result
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -186,7 +185,7 @@ def error_indices(
 
 
 @dataclass(frozen=True)
-class ErrorModel(Result):
+class ErrorModel(OldDict):
     """The general error model of eqs. 28–31 (see :func:`error_model`).
 
     Attributes
@@ -220,10 +219,7 @@ class ErrorModel(Result):
     LEC: npt.NDArray[np.float64]
     LEP: npt.NDArray[np.float64]
 
-    def __getitem__(self, key: str) -> Any:
-        """Deprecated: 0.1 returned a dict; read the attribute instead."""
-        deprecated(f"error_model(...)[{key!r}]", f"error_model(...).{key}")
-        return getattr(self, key)
+    _OLD_CALL = "error_model(...)"
 
 
 def error_model(

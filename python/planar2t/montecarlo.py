@@ -23,8 +23,7 @@ from ._arrays import as_pairs
 from ._core import Design
 from .indices import error_jacobian_batch
 from .kinematics import ik_batch
-from .names import deprecated
-from .results import Result
+from .results import OldDict, Result
 from .workspace import workspace
 
 FloatArray = npt.NDArray[np.float64]
@@ -159,19 +158,8 @@ class MonteCarloResult(Result):
         )
 
 
-class _Keyed(Result):
-    """0.1's dict access, kept for one release."""
-
-    __slots__ = ()
-
-    def __getitem__(self, key: str) -> Any:
-        """Deprecated: 0.1 returned a dict; read the attribute."""
-        deprecated(f"summary()[{key!r}]", f"summary().{key}")
-        return getattr(self, key)
-
-
 @dataclass(frozen=True)
-class DofAgreement(_Keyed):
+class DofAgreement(OldDict):
     """Sampled against predicted spread of one DOF over the workspace poses.
 
     Attributes
@@ -195,9 +183,11 @@ class DofAgreement(_Keyed):
     nonlinearity_max_dev: float
     bias_max_rel: float
 
+    _OLD_CALL = "summary()[dof]"
+
 
 @dataclass(frozen=True)
-class MonteCarloSummary(_Keyed):
+class MonteCarloSummary(OldDict):
     """:meth:`MonteCarloResult.summary`: the agreement of the error model over the poses.
 
     Attributes
@@ -229,6 +219,8 @@ class MonteCarloSummary(_Keyed):
     failed_fraction: float
     Tx: DofAgreement
     Ty: DofAgreement
+
+    _OLD_CALL = "summary()"
 
 
 def montecarlo(

@@ -35,7 +35,7 @@ import numpy.typing as npt
 from .family import DEG, Footprint, dimension, limb_joints
 from .mechanism import SINGULARITY_MARGIN, global_indices
 from .names import deprecated
-from .results import Result
+from .results import OldDict, Result
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -185,14 +185,8 @@ class _Cache:
             self._cut = False
 
 
-def _old_item(result: Result, key: str) -> Any:
-    """0.1's dict access to a result that was a dict: its ``to_dict()`` value, with a warning."""
-    deprecated(f"[{key!r}]", f".{key}")  # names the line that indexes the result
-    return result.to_dict()[key]
-
-
 @dataclass(frozen=True)
-class Objectives(Result):
+class Objectives(OldDict):
     """One candidate on the optimiser's objectives (:data:`OBJECTIVES`), e.g. the prototype's
     (:func:`prototype_point`).
 
@@ -219,13 +213,11 @@ class Objectives(Result):
     GEC_max: float
     conditioned: int
 
-    def __getitem__(self, key: str) -> Any:
-        """Deprecated: 0.1 returned a dict; read the attribute."""
-        return _old_item(self, key)
+    _OLD_CALL = "prototype_point()"
 
 
 @dataclass(frozen=True)
-class Best(Result):
+class Best(OldDict):
     """The topology whose front reaches the best value of one objective (:class:`Verdict`).
 
     Examples
@@ -237,9 +229,7 @@ class Best(Result):
     topology: str
     value: float
 
-    def __getitem__(self, key: str) -> Any:
-        """Deprecated: 0.1 returned a dict; read the attribute."""
-        return _old_item(self, key)
+    _OLD_CALL = "verdict()['best_per_objective'][objective]"
 
 
 @dataclass(frozen=True)
@@ -505,7 +495,7 @@ def prototype_point(step: float = STEP, footprint: Footprint | None = None) -> O
 
 
 @dataclass(frozen=True)
-class Verdict(Result):
+class Verdict(OldDict):
     """Where the prototype sits relative to its own (PPa-PPa) front, and which topology's front
     reaches the best value of each objective (:func:`verdict`).
 
@@ -536,11 +526,12 @@ class Verdict(Result):
     best_dominating: dict[str, float] | None = None
     best_per_objective: dict[str, Best] = field(default_factory=dict)
 
-    def __getitem__(self, key: str) -> Any:
-        """Deprecated: 0.1 returned a dict; read the attribute."""
-        if getattr(self, key, None) is None:
-            raise KeyError(key)  # 0.1's dict left the key out
-        return _old_item(self, key)
+    _OLD_CALL = "verdict()"
+
+    def _old_value(self, name: str) -> Any:
+        if getattr(self, name, None) is None:
+            raise KeyError(name)  # 0.1's dict left the key out
+        return super()._old_value(name)
 
     def __contains__(self, key: str) -> bool:
         """Deprecated: 0.1 returned a dict; test the attribute against None."""

@@ -25,7 +25,6 @@ from matplotlib.patches import FancyBboxPatch
 from ._core import Design
 from ._mpl import new_figure
 from .kinematics import classify_singularity, rod_clearance
-from .names import deprecated
 from .pose_drawing import (
     LIMB_COLOURS,
     VIOLATION,
@@ -36,7 +35,7 @@ from .pose_drawing import (
     draw_pose,
     segment_closest,
 )
-from .results import Result
+from .results import OldDict
 
 FloatArray = np.ndarray
 
@@ -334,7 +333,7 @@ def _meet(p: FloatArray, u: FloatArray, a: FloatArray, b: FloatArray) -> FloatAr
 
 
 @dataclass(frozen=True)
-class Eq22Construction(Result):
+class Eq22Construction(OldDict):
     """The points of Fig. 10 for rods A3A4 and B1B2 (:func:`eq22_construction`), each an
     ndarray of shape (2,) in mm, model frame.
 
@@ -373,10 +372,7 @@ class Eq22Construction(Result):
     D3: FloatArray
     D4: FloatArray
 
-    def __getitem__(self, name: str) -> FloatArray:
-        """Deprecated: 0.1 returned a dict; read the attribute."""
-        deprecated(f"eq22_construction()[{name!r}]", f"eq22_construction().{name}")
-        return np.asarray(getattr(self, name))
+    _OLD_CALL = "eq22_construction()"
 
 
 def eq22_construction(design: Design, x_P: float, y_P: float) -> Eq22Construction:

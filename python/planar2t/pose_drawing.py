@@ -33,8 +33,7 @@ from ._mpl import new_figure
 from .errors import UnreachableError
 from .indices import error_indices, lci
 from .kinematics import fk, ik, ik_batch, reason_names, rod_clearance, singularity
-from .names import deprecated
-from .results import Result
+from .results import OldDict, Result
 
 #: Colours of the parts: limb A, limb B, platform, a violated constraint.
 LIMB_COLOURS = ("#1f77b4", "#ff7f0e")
@@ -506,13 +505,8 @@ def _mark_closest_rods(ax: Axes, pose: Pose, diameter: float) -> None:
            bbox={"facecolor": "white", "edgecolor": VIOLATION, "lw": 0.6, "pad": 1.5})
 
 
-#: 0.1's keys of :func:`pose_values`, each with the attribute that replaces it and the conversion.
-_OLD_POSE_KEYS = {"theta1_deg": ("theta1", math.degrees), "theta2_deg": ("theta2", math.degrees),
-                  "singularity": ("kind", None)}
-
-
 @dataclass(frozen=True)
-class PoseValues(Result):
+class PoseValues(OldDict):
     """The numbers shown beside a pose's drawing (:func:`pose_values`), by the keys of
     :mod:`planar2t.names`. The indices are None where a limb cannot reach.
 
@@ -554,13 +548,10 @@ class PoseValues(Result):
     margin: float | None
     violated: tuple[str, ...]
 
-    def __getitem__(self, key: str) -> Any:
-        """Deprecated: 0.1 returned a dict (with ``theta1_deg``, ``theta2_deg`` in degrees and
-        ``singularity`` for ``kind``); read the attribute."""
-        new, convert = _OLD_POSE_KEYS.get(key, (key, None))
-        deprecated(f"pose_values()[{key!r}]", f"pose_values().{new}")
-        value = self.to_dict()[new]
-        return convert(value) if convert is not None else value
+    _OLD_CALL = "pose_values()"
+    #: 0.1 gave the angles in degrees and called the class "singularity".
+    _OLD_KEYS = {"theta1_deg": ("theta1", math.degrees), "theta2_deg": ("theta2", math.degrees),
+                 "singularity": ("kind", None)}
 
 
 def pose_values(design: Design, x_P: float, y_P: float) -> PoseValues:

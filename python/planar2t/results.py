@@ -7,10 +7,11 @@ columns, a map) as they are. The dict answers 0.1's spellings with a Deprecation
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import fields
-from typing import Any
+from typing import Any, ClassVar
 
-from .names import Columns
+from .names import Columns, deprecated
 
 
 def _plain(v: Any) -> Any:
@@ -49,3 +50,36 @@ class Result:
             ``{key: value}`` in field order; arrays as they are.
         """
         return Columns({f.name: _plain(getattr(self, f.name)) for f in fields(self)})  # type: ignore[arg-type]
+
+
+class OldDict(Result):
+    """A result that planar2t 0.1 returned as a dict: ``r[key]`` still reads it, with a
+    DeprecationWarning naming the attribute, until 0.3.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from planar2t import RMSE
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     steps = RMSE(0.03, 0.04, 0.05, 0.01, 0.02, 100)["steps"]
+    >>> steps, w[0].category.__name__
+    (100, 'DeprecationWarning')
+    """
+
+    __slots__ = ()
+    #: How 0.1 reached the dict, for the warning: ``"rmse()"``.
+    _OLD_CALL: ClassVar[str] = ""
+    #: 0.1's keys spelled otherwise now: old key → (attribute, conversion of its value or None).
+    _OLD_KEYS: ClassVar[Mapping[str, tuple[str, Callable[[Any], Any] | None]]] = {}
+
+    def __getitem__(self, key: str) -> Any:
+        """Deprecated: 0.1's dict value of ``key`` (the ``to_dict()`` value); read the attribute."""
+        new, convert = self._OLD_KEYS.get(key, (key, None))
+        value = self._old_value(new)  # a KeyError, as 0.1's dict gave, comes before any warning
+        deprecated(f"{self._OLD_CALL}[{key!r}]", f"{self._OLD_CALL}.{new}")
+        return value if convert is None else convert(value)
+
+    def _old_value(self, name: str) -> Any:
+        """0.1's value of a key: the ``to_dict()`` value (0.1 gave plain dicts and lists)."""
+        return self.to_dict()[name]
