@@ -1337,19 +1337,6 @@ class MechanismGlobalIndices(_GlobalMeans):
     (1.8565, 1.1585, True)
     """
 
-    poses: int
-    area_mm2: float
-    GEC_Tx: float
-    GEC_Ty: float
-    GEP_Tx: float
-    GEP_Ty: float
-    GER_TxTy: float
-    GER_TyTx: float
-    mean_LCI: float
-    mean_LECI: float
-    LCI_range: tuple[float, float] | None
-    x_range: tuple[float, float] | None
-    y_range: tuple[float, float] | None
     conditioned: int
     smallest_margin: float
 

@@ -245,34 +245,45 @@ def workspace(
     return Workspace(d, g, reason, Columns(maps))
 
 
+@dataclass(frozen=True)
 class _GlobalMeans(Result):
-    """What the global indices of the 2-PPa and of any mechanism share (eqs. 35–37).
+    """What the global indices of the 2-PPa and of any mechanism share (eqs. 35–37), in the
+    order ``to_dict()`` gives them; a subclass adds its own fields after these.
 
     The means are over the workspace nodes of a grid; when it holds none (``poses == 0``) the
     means are NaN and the ranges None: there is nothing to average or bound.
     """
 
-    __slots__ = ()
+    poses: int
+    area_mm2: float
     GEC_Tx: float
     GEC_Ty: float
     GEP_Tx: float
     GEP_Ty: float
     GER_TxTy: float
     GER_TyTx: float
+    mean_LCI: float
+    mean_LECI: float
+    LCI_range: tuple[float, float] | None
+    x_range: tuple[float, float] | None
+    y_range: tuple[float, float] | None
+
+    @staticmethod
+    def _span(r: Mapping[str, Any], key: str) -> tuple[float, float] | None:
+        """A range of the core's reduction; None when nothing was reduced."""
+        return (float(r[key][0]), float(r[key][1])) if r["poses"] else None
 
     @staticmethod
     def _flat(r: Mapping[str, Any]) -> dict[str, Any]:
-        """The core's reduction as the common fields (ranges None when nothing was reduced)."""
-        def span(key: str) -> tuple[float, float] | None:
-            return (float(r[key][0]), float(r[key][1])) if r["poses"] else None
-
+        """The core's reduction as the common fields."""
+        span = _GlobalMeans._span
         return {
             "poses": r["poses"], "area_mm2": r["area_mm2"],
             "GEC_Tx": r["GEC"][0], "GEC_Ty": r["GEC"][1],
             "GEP_Tx": r["GEP"][0], "GEP_Ty": r["GEP"][1],
             "GER_TxTy": r["GER"][0], "GER_TyTx": r["GER"][1],
             "mean_LCI": r["mean_LCI"], "mean_LECI": r["mean_LECI"],
-            "LCI_range": span("LCI_range"), "x_range": span("x_range"), "y_range": span("y_range"),
+            "LCI_range": span(r, "LCI_range"), "x_range": span(r, "x_range"), "y_range": span(r, "y_range"),
         }
 
     def _dofs(self, prefix: str) -> dict[str, float]:
@@ -323,19 +334,6 @@ class GlobalIndices(_GlobalMeans):
     (1059, 0.8336, (67.0, 95.0))
     """
 
-    poses: int
-    area_mm2: float
-    GEC_Tx: float
-    GEC_Ty: float
-    GEP_Tx: float
-    GEP_Ty: float
-    GER_TxTy: float
-    GER_TyTx: float
-    mean_LCI: float
-    mean_LECI: float
-    LCI_range: tuple[float, float] | None
-    x_range: tuple[float, float] | None
-    y_range: tuple[float, float] | None
     LECI_range: tuple[float, float] | None
     LECI_best_y: float
 
@@ -385,7 +383,7 @@ def global_indices(
     r = _core.global_indices_of(d, g, text("norm", norm, NORMS), text("path", path, PATHS))
     return GlobalIndices(
         **_GlobalMeans._flat(r),
-        LECI_range=(r["LECI_range"][0], r["LECI_range"][1]) if r["poses"] else None,
+        LECI_range=_GlobalMeans._span(r, "LECI_range"),
         LECI_best_y=r["LECI_best_y"],
     )
 
