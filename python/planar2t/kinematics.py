@@ -15,8 +15,7 @@ import numpy.typing as npt
 from . import _core
 from ._arrays import MODES, as_pairs, real, text
 from ._core import Design, FKSolution, IKSolution
-from .names import deprecated
-from .results import Result
+from .results import Renamed, Result
 
 FloatArray = npt.NDArray[np.float64]
 Mode = Literal["up", "down"]
@@ -120,17 +119,8 @@ class _Determinants:
     det_JQ_normalised: Any
     det_JX_normalised: Any
 
-    @property
-    def det_JQ(self) -> Any:
-        """Deprecated: :attr:`det_JQ_normalised` (it is not det J_Q of :func:`jacobians`)."""
-        deprecated("det_JQ", "det_JQ_normalised")
-        return self.det_JQ_normalised
-
-    @property
-    def det_JX(self) -> Any:
-        """Deprecated: :attr:`det_JX_normalised`."""
-        deprecated("det_JX", "det_JX_normalised")
-        return self.det_JX_normalised
+    det_JQ = Renamed("det_JQ_normalised", "it is not det J_Q of :func:`jacobians`")
+    det_JX = Renamed("det_JX_normalised")
 
 
 @dataclass(frozen=True)

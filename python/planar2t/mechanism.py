@@ -37,7 +37,7 @@ from ._core import Design, Grid
 from .errors import UnreachableError
 from .kinematics import reason_code
 from .names import Columns, deprecated
-from .results import Result
+from .results import Renamed, Result
 from .workspace import _GlobalMeans
 
 FloatArray = npt.NDArray[np.float64]
@@ -1340,12 +1340,7 @@ class MechanismGlobalIndices(_GlobalMeans):
     conditioned: int
     smallest_margin: float
 
-    @property
-    def min_margin(self) -> float:
-        """Deprecated: :attr:`smallest_margin` (``min_margin`` is the bound given to
-        :func:`global_indices`)."""
-        deprecated("min_margin", "smallest_margin")
-        return self.smallest_margin
+    min_margin = Renamed("smallest_margin", "``min_margin`` is the bound given to :func:`global_indices`")
 
     @property
     def conditioned_fraction(self) -> float:

@@ -52,6 +52,35 @@ class Result:
         return Columns({f.name: _plain(getattr(self, f.name)) for f in fields(self)})  # type: ignore[arg-type]
 
 
+class Renamed:
+    """An attribute of 0.1 under its new name: reading it warns and reads ``new``, until 0.3.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from planar2t import Design, singularity
+    >>> s = singularity(Design.paper(), 97.5, 80.0)
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     old = s.det_JQ
+    >>> old == s.det_JQ_normalised, w[0].category.__name__
+    (True, 'DeprecationWarning')
+    """
+
+    def __init__(self, new: str, why: str = "") -> None:
+        self.new = new
+        self.__doc__ = f"Deprecated: :attr:`{new}`{f' ({why})' if why else ''}."
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        if obj is None:
+            return self
+        deprecated(f"{type(obj).__name__}.{self.name}", self.new)
+        return getattr(obj, self.new)
+
+
 class OldDict(Result):
     """A result that planar2t 0.1 returned as a dict: ``r[key]`` still reads it, with a
     DeprecationWarning naming the attribute, until 0.3.

@@ -19,7 +19,7 @@ from . import _core
 from ._arrays import NORMS, PATHS, real, text
 from ._core import Design, Grid
 from .names import Columns, _dof_dict, current, deprecated
-from .results import Result
+from .results import Renamed, Result
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -409,17 +409,8 @@ class ExactWorkspace(Result):
     exact_y_range: tuple[float, float]
     exact_area_mm2: float
 
-    @property
-    def y_range(self) -> tuple[float, float]:
-        """Deprecated: :attr:`exact_y_range`."""
-        deprecated("ExactWorkspace.y_range", "exact_y_range")
-        return self.exact_y_range
-
-    @property
-    def area_mm2(self) -> float:
-        """Deprecated: :attr:`exact_area_mm2`."""
-        deprecated("ExactWorkspace.area_mm2", "exact_area_mm2")
-        return self.exact_area_mm2
+    y_range = Renamed("exact_y_range")
+    area_mm2 = Renamed("exact_area_mm2", "area_mm2 is the grid's everywhere else")
 
 
 def exact_workspace(
