@@ -47,6 +47,11 @@ def real(name: str, value: Any) -> float:
     >>> real("x_P", 97), real("y_P", np.float32(80.0))
     (97.0, 80.0)
     """
+    kind = type(value)
+    # The common cases first, by exact type (a bool's is not int): ik() and fk() are hot scalar
+    # calls, and the isinstance checks below cost 1 µs, four times the call itself.
+    if kind is float or kind is int:
+        return float(value)
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
         return float(value)  # a 0-d array of a number, e.g. from a reduction
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
