@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
 import json
 import re
@@ -144,6 +145,7 @@ def test_columns_answers_only_old_spellings_of_keys_it_holds() -> None:
 # -- every result is a frozen Result with to_dict() ----------------------------------------
 
 
+@functools.cache  # computed once for the parametrised test, not once per result
 def _results() -> dict[str, Any]:
     pts = [[97.5, 80.0], [97.5, 200.0]]
     mech = pm.Mechanism.from_design(PAPER)
