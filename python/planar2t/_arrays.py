@@ -70,3 +70,32 @@ def text(name: str, value: Any, choices: tuple[str, ...]) -> str:
         raise TypeError(f"{name} must be one of {', '.join(map(repr, choices))}, got "
                         f"{type(value).__name__} {value!r}")
     return value
+
+
+def reason_code(code: Any) -> int:
+    """A reason code as the core reads it: an integer in [0, 2³²), or a ValueError naming it.
+
+    Parameters
+    ----------
+    code : int
+        A reason code (Python or NumPy integer).
+
+    Returns
+    -------
+    int
+        The code.
+
+    Raises
+    ------
+    ValueError
+        When it is not an integer in [0, 2³²) (a bool, a float, a negative number).
+
+    Examples
+    --------
+    >>> reason_code(np.uint32(3))
+    3
+    """
+    if isinstance(code, (bool, np.bool_)) or not isinstance(code, (int, np.integer)) \
+            or not 0 <= int(code) < 2**32:
+        raise ValueError(f"code = {code!r}: a reason code is an integer in [0, 2**32)")
+    return int(code)

@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._arrays import MODES, as_pairs, real, text
+from ._arrays import MODES, as_pairs, real, reason_code, text
 from ._core import Design, FKSolution, IKSolution
 from .results import Renamed, Result
 
@@ -699,34 +699,6 @@ def reason_names(code: int) -> list[str]:
     """
     return _core.reason_names(reason_code(code))
 
-
-def reason_code(code: Any) -> int:
-    """A reason code as the core reads it: an integer in [0, 2³²), or a ValueError naming it.
-
-    Parameters
-    ----------
-    code : int
-        A reason code (Python or NumPy integer).
-
-    Returns
-    -------
-    int
-        The code.
-
-    Raises
-    ------
-    ValueError
-        When it is not an integer in [0, 2³²) (a bool, a float, a negative number).
-
-    Examples
-    --------
-    >>> reason_code(np.uint32(3))
-    3
-    """
-    if isinstance(code, (bool, np.bool_)) or not isinstance(code, (int, np.integer)) \
-            or not 0 <= int(code) < 2**32:
-        raise ValueError(f"code = {code!r}: a reason code is an integer in [0, 2**32)")
-    return int(code)
 
 
 REASON_BITS: dict[str, int] = dict(_core.REASON_BITS)

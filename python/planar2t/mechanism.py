@@ -32,10 +32,9 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._arrays import NORMS, PATHS, as_pairs, real, text
+from ._arrays import NORMS, PATHS, as_pairs, real, reason_code, text
 from ._core import Design, Grid
 from .errors import UnreachableError
-from .kinematics import reason_code
 from .names import Columns, deprecated
 from .results import Renamed, Result
 from .workspace import _GlobalMeans
